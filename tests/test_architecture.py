@@ -17,7 +17,7 @@ PACKAGE = ROOT / "rtglint"
 
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("source", ("rtglint", "rtglint.source", "rtglint.model.finding", "rtglint.reading")),
-    ("grammar", ("rtglint.dialect", "rtglint.parse.grammars")),
+    ("grammar", ("rtglint.dialect", "rtglint.parse.grammars", "rtglint.parse.blocks")),
     ("model", ("rtglint.model", "rtglint.parse")),
     ("rules", ("rtglint.registry", "rtglint.rules", "rtglint.resources", "rtglint.selection")),
     ("diagnostics", ("rtglint.diagnostics", "rtglint.engine", "rtglint.rulebook", "rtglint.baseline",

@@ -40,6 +40,7 @@ from rtglint.model.document import (
     Word,
 )
 from rtglint.model.finding import Finding, Issue, pointer
+from rtglint.parse.blocks import BLOCK
 from rtglint.parse.grammars import row_pattern
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_polygons, decode_rows
@@ -150,10 +151,13 @@ class _Builder:
             if self.dialect is Dialect.ANIMRTG:
                 self.stream_lines(tree)
                 continue
-            for section in self.subtrees(tree):
-                handler = handlers.get(str(section.data))
-                if handler is not None:
-                    handler(section)
+            for section in tree.children:
+                if isinstance(section, Tree):
+                    handler = handlers.get(str(section.data))
+                    if handler is not None:
+                        handler(section)
+                elif section.type == BLOCK:  # an object read whole: its subtree is kept aside
+                    self.object_section(self.result.blocks[section.start_pos or 0])
         return Document(
             dialect=self.dialect,
             profile=self.profile,

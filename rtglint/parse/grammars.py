@@ -45,6 +45,9 @@ def parser(dialect: Dialect) -> Lark:
     )
     _scan_rows_fast(lark)
     _root_lexer_without_rows(lark)
+    from rtglint.parse.blocks import read_objects_whole
+
+    read_objects_whole(lark)
     return lark
 
 
@@ -72,8 +75,8 @@ def _root_lexer_without_rows(lark: Lark) -> None:
 # search is the same match at memory speed (the reader guarantees a final newline and no bare
 # CR). The token carries no copy of its rows: its value is empty and its start_pos/end_pos
 # say where the rows are, so the builder slices one list at a time (rows_text()).
-_ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
-_ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
+ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
+ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
 
 
 def rows_text(token: Token, text: str) -> str:
@@ -98,9 +101,9 @@ def _scan_rows_fast(lark: Lark) -> None:
             whole: str = lex_state.text.text
             limit: int = lex_state.text.end
             pos: int = counter.char_pos
-            if not _ROWS_START.match(whole, pos, limit):
+            if not ROWS_START.match(whole, pos, limit):
                 return regular(lex_state, parser_state)
-            found = _ROWS_END.search(whole, pos, limit)
+            found = ROWS_END.search(whole, pos, limit)
             end = found.end() if found else limit
             last_newline = whole.rfind("\n", pos, end)
             if last_newline < 0:

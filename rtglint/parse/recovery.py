@@ -24,6 +24,7 @@ from lark.lexer import TextSlice
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue, Related
 from rtglint.parse import messages
+from rtglint.parse.blocks import collecting
 from rtglint.parse.grammars import parser
 from rtglint.source import SourceText, Span
 
@@ -66,6 +67,7 @@ class ParseResult:
     issues: list[Issue] = field(default_factory=list)
     synthetic: set[int] = field(default_factory=set)  # id() of placeholder tokens
     placeholders: list[Token] = field(default_factory=list)  # keeps those ids from reuse
+    blocks: dict[int, Tree] = field(default_factory=dict)  # OBJECT_BLOCK subtrees by offset
     stopped: bool = False  # the issue limit was reached: later syntax issues are not reported
 
 
@@ -374,6 +376,12 @@ def parse_text(source: SourceText, dialect: Dialect) -> ParseResult:
     lark: Lark = parser(dialect)
     result = ParseResult()
     recovery = _Recovery(source, dialect, result)
+    with collecting() as blocks:  # objects of the common shape are read whole (parse.blocks)
+        result.blocks = blocks
+        return _parse_sections(lark, source, recovery, result)
+
+
+def _parse_sections(lark: Lark, source: SourceText, recovery: _Recovery, result: ParseResult) -> ParseResult:
     text = source.text
     start_symbol = "start"
     position = 0
@@ -388,7 +396,7 @@ def parse_text(source: SourceText, dialect: Dialect) -> ParseResult:
             if not any(i.finding.span.line == line for i in result.issues):
                 recovery.report("RTG101", Span.point(line, column),
                                 f"unexpected input; expected {messages.expected_list(getattr(error, 'expected', None) or getattr(error, 'allowed', None) or ())}")
-            position = _next_section(text, max(offset, position) + 1, dialect)
+            position = _next_section(text, max(offset, position) + 1, recovery.dialect)
             start_symbol = "resume"
     return result
 
