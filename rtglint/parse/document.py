@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import TypeVar
 
 from lark import Token, Tree
 
@@ -40,12 +42,15 @@ from rtglint.model.document import (
     Word,
 )
 from rtglint.model.finding import Finding, Issue, pointer
+from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.blocks import BLOCK
 from rtglint.parse.grammars import row_pattern
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_polygons, decode_rows
+from rtglint.parse.small_lists import Pending, SmallLists, gatherable
 from rtglint.source import SourceText, Span
 
+T = TypeVar("T")
 _NUMBER = re.compile(r"[^ \t\r\n]+")
 _ROW_WIDTH = {"vertex_list": 3, "normal_list": 3, "texcoord_list": 2, "color_list": 3}
 _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord_list": "VEC2_ROW",
@@ -56,6 +61,47 @@ def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
     result = parse_text(source, dialect)
     return _Builder(source, dialect, profile, result).build()
+
+
+@dataclass(frozen=True, slots=True)
+class _ObjectParts:
+    """An object section whose small lists are decoded with the document's others
+    (:mod:`rtglint.parse.small_lists`): built once their tables are there."""
+
+    lists: dict[str, tuple[Word, Word | None, RowTable | Pending]]
+    polygon: tuple[Word, PolygonList | Pending] | None
+    start: Word
+    name: Word | None
+    counters: tuple[ObjectCounter, ...]
+    uses_material: UsesMaterial | None
+    end: Word | None
+    end_name: Word | None
+    pointer: str
+    index: int
+
+    def row_list(self, kind: str) -> RowList | None:
+        found = self.lists.get(kind)
+        if found is None:
+            return None
+        tag, space, table = found
+        return RowList(tag, space, _table(table, RowTable))
+
+    def build(self) -> ObjectSection:
+        polygon = None
+        if self.polygon is not None:
+            polygon = PolygonSection(self.polygon[0], _table(self.polygon[1], PolygonList))
+        return ObjectSection(
+            start=self.start, name=self.name, counters=self.counters, uses_material=self.uses_material,
+            vertex=self.row_list("vertex_list"), color=self.row_list("color_list"),
+            normal=self.row_list("normal_list"), texcoord=self.row_list("texcoord_list"),
+            polygon=polygon, end=self.end, end_name=self.end_name, pointer=self.pointer, index=self.index,
+        )
+
+
+def _table(table: object, kind: type[T]) -> T:
+    found = table.table if isinstance(table, Pending) else table
+    assert isinstance(found, kind)
+    return found
 
 
 class _Builder:
@@ -72,7 +118,8 @@ class _Builder:
         self.selections: list[SelectionLine] = []
         self.material_lists: list[MaterialList] = []
         self.hierarchy_lists: list[HierarchyList] = []
-        self.objects: list[ObjectSection] = []
+        self.objects: list[_ObjectParts] = []  # sections waiting for their small lists
+        self.small = SmallLists(dialect)
         self.texture_tables: list[TextureTable] = []
         self.animation_lists: list[AnimationList] = []
         self.stream: list[StreamLine] = []
@@ -158,6 +205,7 @@ class _Builder:
                         handler(section)
                 elif section.type == BLOCK:  # an object read whole: its subtree is kept aside
                     self.object_section(self.result.blocks[section.start_pos or 0])
+        self.small.decode()
         return Document(
             dialect=self.dialect,
             profile=self.profile,
@@ -168,7 +216,7 @@ class _Builder:
             selections=tuple(self.selections),
             material_lists=tuple(self.material_lists),
             hierarchy_lists=tuple(self.hierarchy_lists),
-            objects=tuple(self.objects),
+            objects=tuple(parts.build() for parts in self.objects),
             texture_tables=tuple(self.texture_tables),
             animation_lists=tuple(self.animation_lists),
             stream=tuple(self.stream),
@@ -286,8 +334,8 @@ class _Builder:
         path = pointer("objects", index)
         start = self.first(tree, "OBJECT_START")
         assert start is not None
-        lists: dict[str, RowList] = {}
-        polygon: PolygonSection | None = None
+        lists: dict[str, tuple[Word, Word | None, RowTable | Pending]] = {}
+        polygon: tuple[Word, PolygonList | Pending] | None = None
         uses: UsesMaterial | None = None
         end_tag: Word | None = None
         end_name: Word | None = None
@@ -306,33 +354,34 @@ class _Builder:
                 tag = child.children[0]
                 assert isinstance(tag, Token)
                 if polygon is None:
-                    rows = decode_polygons(self.pieces(child), counters_on=counters_on,
-                                           check=self.row_check(kind, str(tag)))
-                    polygon = PolygonSection(Word(str(tag), token_span(tag)), rows)
+                    pieces = self.pieces(child)
+                    check = self.row_check(kind, str(tag))
+                    polygon = (Word(str(tag), token_span(tag)),
+                               self.small.polygons(pieces[0], counters_on, check) if gatherable(pieces)
+                               else decode_polygons(pieces, counters_on=counters_on, check=check))
                 else:
-                    self.duplicate_list(tag, polygon.tag, path)
+                    self.duplicate_list(tag, polygon[0], path)
             elif kind in _ROW_WIDTH:
                 tag = child.children[0]
                 assert isinstance(tag, Token)
                 if kind in lists:
-                    self.duplicate_list(tag, lists[kind].tag, path)
+                    self.duplicate_list(tag, lists[kind][0], path)
                     continue
                 width = _ROW_WIDTH[kind]
-                table = decode_rows(self.pieces(child), width, counters_on=counters_on,
-                                    check=self.row_check(kind, str(tag)),
-                                    max_width=4 if kind == "color_list" else None)
-                lists[kind] = RowList(Word(str(tag), token_span(tag)),
-                                      self.word(self.first(child, "SPACE_WORD")), table)
-        self.objects.append(ObjectSection(
+                max_width = 4 if kind == "color_list" else width
+                pieces = self.pieces(child)
+                check = self.row_check(kind, str(tag))
+                table = (self.small.rows(pieces[0], width, max_width, counters_on, check) if gatherable(pieces)
+                         else decode_rows(pieces, width, counters_on=counters_on, check=check,
+                                          max_width=max_width))
+                lists[kind] = (Word(str(tag), token_span(tag)), self.word(self.first(child, "SPACE_WORD")), table)
+        self.objects.append(_ObjectParts(
+            lists=lists,
+            polygon=polygon,
             start=Word(str(start), token_span(start)),
             name=self.word(self.first(tree, "NAME")),
             counters=tuple(self.object_counter(t) for t in self.tokens(tree, "COUNTER")),
             uses_material=uses,
-            vertex=lists.get("vertex_list"),
-            color=lists.get("color_list"),
-            normal=lists.get("normal_list"),
-            texcoord=lists.get("texcoord_list"),
-            polygon=polygon,
             end=end_tag,
             end_name=end_name,
             pointer=path,

@@ -1,0 +1,145 @@
+"""The small lists of a document, decoded together.
+
+A list of a few rows costs more in numpy's set-up than in its rows, and the row-by-row
+path costs a Python loop per row; a file of 10^5 one-polygon objects has 2·10^5 such
+lists. So the builder hands every small, single-token list to :class:`SmallLists` and the
+lists of one kind (same width, same counter flag) are decoded in one bulk call over their
+rows joined end to end (each list's text ends at a line end, so no row runs into the
+next), then cut back into one table per list, each row keeping its own line. When the bulk
+decoder declines (some row needs a closer look), the lists are split in halves and each
+half tried again; a single list it declines is decoded on its own, row by row, where every
+bad row is reported at its token. The result is the table each list would have got alone
+(``tests/test_small_lists.py`` compares the documents).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rtglint.dialect import Dialect
+from rtglint.model.rows import IndexGroup, PolygonList, RowTable
+from rtglint.parse.rows import (
+    SMALL,
+    RowCheck,
+    RowPiece,
+    _decode_block,
+    _decode_polygon_block,
+    decode_polygons,
+    decode_rows,
+)
+
+Table = RowTable | PolygonList
+
+
+@dataclass(slots=True)
+class Pending:
+    """One list waiting for its table."""
+
+    piece: RowPiece
+    check: RowCheck
+    table: Table | None = None
+
+
+@dataclass(slots=True)
+class _Kind:
+    width: int  # 0: POLYGON
+    max_width: int
+    counters_on: bool
+    lists: list[Pending] = field(default_factory=list)
+
+
+def gatherable(pieces: Sequence[RowPiece]) -> bool:
+    """A list of one rows token, small enough that decoding it alone costs mostly set-up."""
+    return len(pieces) == 1 and not pieces[0].bad and pieces[0].stop - pieces[0].start < SMALL
+
+
+class SmallLists:
+    """Collects small lists while the document is built; :meth:`decode` fills their tables."""
+
+    def __init__(self, dialect: Dialect) -> None:
+        self.dialect = dialect
+        self.kinds: dict[tuple[int, int, bool], _Kind] = {}
+
+    def rows(self, piece: RowPiece, width: int, max_width: int, counters_on: bool, check: RowCheck) -> Pending:
+        return self._add((width, max_width, counters_on), piece, check)
+
+    def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck) -> Pending:
+        return self._add((0, 0, counters_on), piece, check)
+
+    def _add(self, key: tuple[int, int, bool], piece: RowPiece, check: RowCheck) -> Pending:
+        kind = self.kinds.get(key)
+        if kind is None:
+            kind = self.kinds[key] = _Kind(*key)
+        pending = Pending(piece, check)
+        kind.lists.append(pending)
+        return pending
+
+    def decode(self) -> None:
+        for kind in self.kinds.values():
+            self._decode(kind, kind.lists)
+
+    # -- one kind --------------------------------------------------------------------------
+    def _decode(self, kind: _Kind, lists: list[Pending]) -> None:
+        if len(lists) == 1:
+            self._alone(kind, lists[0])
+            return
+        texts = [p.piece.body for p in lists]
+        joined = RowPiece("".join(texts), 0)
+        whole: Table | None
+        if kind.width:
+            whole = _decode_block(joined, kind.width, kind.max_width, kind.counters_on)
+        else:
+            whole = _decode_polygon_block(joined, kind.counters_on, self.dialect)
+        if whole is None or len(whole) == 0:
+            half = len(lists) // 2
+            self._decode(kind, lists[:half])
+            self._decode(kind, lists[half:])
+            return
+        newlines = np.fromiter((t.count("\n") for t in texts), dtype=np.int64, count=len(texts))
+        first_line = np.zeros(len(texts), dtype=np.int64)  # each list's first line in the join
+        np.cumsum(newlines[:-1], out=first_line[1:])
+        joined_lines = whole.lines
+        owner = np.searchsorted(first_line, joined_lines, side="right") - 1
+        written = np.fromiter((p.piece.line for p in lists), dtype=np.int64, count=len(lists))
+        lines = joined_lines + (written - first_line)[owner]
+        bounds = np.searchsorted(owner, np.arange(len(lists) + 1)).tolist()
+        cut: Callable[[Table, np.ndarray, int, int], Table] = _cut_rows if kind.width else _cut_polygons
+        for k, pending in enumerate(lists):
+            pending.table = cut(whole, lines, bounds[k], bounds[k + 1])
+
+    def _alone(self, kind: _Kind, pending: Pending) -> None:
+        if kind.width:
+            pending.table = decode_rows([pending.piece], kind.width, counters_on=kind.counters_on,
+                                        check=pending.check,
+                                        max_width=kind.max_width if kind.max_width != kind.width else None)
+        else:
+            pending.table = decode_polygons([pending.piece], counters_on=kind.counters_on,
+                                            check=pending.check)
+
+
+def _cut_rows(whole: Table, lines: np.ndarray, a: int, b: int) -> RowTable:
+    assert isinstance(whole, RowTable)
+    return RowTable(values=whole.values[a:b], widths=whole.widths[a:b], has_counter=whole.has_counter[a:b],
+                    counters=whole.counters[a:b], lines=lines[a:b], valid=whole.valid[a:b])
+
+
+def _cut_group(group: IndexGroup, a: int, b: int) -> IndexGroup:
+    start = group.start[a : b + 1]
+    first = int(start[0])
+    return IndexGroup(index=group.index[first : int(start[-1])], start=start - first,
+                      present=group.present[a:b])
+
+
+def _cut_polygons(whole: Table, lines: np.ndarray, a: int, b: int) -> PolygonList:
+    assert isinstance(whole, PolygonList)
+    return PolygonList(
+        lines=lines[a:b], valid=whole.valid[a:b], has_counter=whole.has_counter[a:b],
+        counters=whole.counters[a:b], num_verts=whole.num_verts[a:b], lead=whole.lead[a:b],
+        v=_cut_group(whole.v, a, b), n=_cut_group(whole.n, a, b), t=_cut_group(whole.t, a, b),
+        has_normal=whole.has_normal[a:b], normal=whole.normal[a:b], has_texture=whole.has_texture[a:b],
+        texture=whole.texture[a:b], color_tag=whole.color_tag[a:b], color=whole.color[a:b],
+        tail_order=whole.tail_order[a:b],
+    )

@@ -1,0 +1,134 @@
+"""Small lists decoded together (``rtglint/parse/small_lists.py``) give each list the table
+it gets alone, and the same issues.
+
+Every input is built twice: as rtglint builds it (small lists of one kind decoded in one
+bulk call, then cut back per list) and with every list decoded on its own. The documents
+must be equal field by field, every array with its dtype, shape and values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from test_blocks import EXAMPLES, FIXTURES
+from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
+
+from rtglint.dialect import Dialect, sniff_dialect, sniff_profile
+from rtglint.model.document import Document
+from rtglint.model.finding import Issue
+from rtglint.parse import document
+from rtglint.reading import decode
+from rtglint.source import SourceText
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
+
+
+def _same(a: object, b: object, where: str = "document") -> None:
+    assert type(a) is type(b), f"{where}: {type(a).__name__} != {type(b).__name__}"
+    if isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray)
+        assert a.dtype == b.dtype and a.shape == b.shape, f"{where}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{where}: {a} != {b}"
+    elif isinstance(a, SourceText):
+        assert a.text == b.text  # type: ignore[attr-defined]
+    elif dataclasses.is_dataclass(a):
+        for f in dataclasses.fields(a):
+            _same(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b), f"{where}: {len(a)} != {len(b)}"  # type: ignore[arg-type]
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):  # type: ignore[call-overload]
+            _same(x, y, f"{where}[{k}]")
+    elif isinstance(a, dict):
+        assert a.keys() == b.keys(), where  # type: ignore[attr-defined]
+        for key in a:
+            _same(a[key], b[key], f"{where}[{key!r}]")  # type: ignore[index]
+    elif isinstance(a, float) and a != a:
+        assert b != b, f"{where}: nan != {b!r}"
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+def _build(data: bytes, dialect: Dialect | None) -> Document | None:
+    source = decode(data, "x.rtg").source
+    if source is None:
+        return None
+    dialect = dialect or sniff_dialect(source.text) or Dialect.RTG20
+    return document.parse_document(source, dialect, sniff_profile(source.text, dialect))
+
+
+def _issue_key(issue: Issue) -> tuple[int, int, str, str]:
+    return issue.finding.span.line, issue.finding.span.column, issue.code, repr(issue.finding.args)
+
+
+def _sorted_issues(doc: Document) -> Document:
+    key = _issue_key
+    return dataclasses.replace(doc, issues=tuple(sorted(doc.issues, key=key)))
+
+
+def assert_same_document(data: bytes, dialect: Dialect | None = None) -> None:
+    together = _build(data, dialect)
+    saved = document.gatherable
+    document.gatherable = lambda pieces: False  # type: ignore[assignment]
+    try:
+        alone = _build(data, dialect)
+    finally:
+        document.gatherable = saved  # type: ignore[assignment]
+    if together is None or alone is None:
+        assert together is alone
+        return
+    # the issues of lists decoded later are reported later: the report sorts them anyway
+    _same(_sorted_issues(together), _sorted_issues(alone))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_examples(path):
+    assert_same_document(path.read_bytes())
+
+
+@pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
+def test_real_corpus():
+    for path in sorted(CORPUS.glob("*.rtg")):
+        assert_same_document(path.read_bytes())
+
+
+def test_rule_fixtures():
+    for name, text in FIXTURES:
+        for dialect in (None, Dialect.RTG18, Dialect.RTG20):
+            try:
+                assert_same_document(text.encode("latin-1", "replace"), dialect)
+            except AssertionError as error:
+                raise AssertionError(f"{name} ({dialect})") from error
+
+
+@pytest.mark.parametrize("index", range(len(SEEDS)))
+def test_generated_seeds(index):
+    assert_same_document(SEEDS[index])
+
+
+@campaign(400)
+@given(data=mutated_documents(), dialect=DIALECTS)
+def test_mutated_documents(data, dialect):
+    assert_same_document(data, dialect)
+
+
+def _objects(bodies: list[bytes], counters: str = "off") -> bytes:
+    pre = (b"HEADER_TITLE t\nHEADER_VERSION v1.0\nNUMBER_OF_OBJECTS %d\nSHOW_INDEX_COUNTERS %s\n"
+           % (len(bodies), counters.encode()))
+    return pre + b"".join(b"OBJECT_START o%d\n%sOBJECT_END o%d\n" % (k, body, k) for k, body in enumerate(bodies))
+
+
+def test_one_bad_row_among_many_lists():
+    good = b"VERTEX\n0 0 0\n\n1 0 0\n  0 1 0\nPOLYGON\n3 v 0 1 2\n"
+    bad = b"VERTEX\n0 0 0\n1 x 0\n0 1 0\nPOLYGON\n3 v 0 1 q\n"
+    assert_same_document(_objects([good] * 37 + [bad] + [good] * 20))
+
+
+def test_counters_rgba_and_ngons_among_many_lists():
+    body = (b"VERTEX\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 1 1 0\nCOLOR\n0 255 0 0\n1 0 255 0 255\n"
+            b"NORMAL\n0 0 0 1\nTEXCOORD\n0 0.5 0.5\nPOLYGON\n0 4 v 0 1 3 2 n 0 0 0 0 t 0 0 0 0\n")
+    assert_same_document(_objects([body] * 25, counters="on"))
