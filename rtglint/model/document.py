@@ -309,6 +309,8 @@ class Document:
     stream: tuple[StreamLine, ...] = ()
     issues: tuple[Issue, ...] = ()  # found while reading and parsing (RTG0xx, RTG1xx)
     flag_map: dict[str, FlagLine] = field(default_factory=dict)
+    # what rules derive from the document once for all of them (rtglint.model.batches)
+    derived: dict[str, object] = field(default_factory=dict, compare=False, repr=False)
 
     # -- convenience ------------------------------------------------------------------------
     def flag(self, name: str) -> FlagLine | None:

@@ -4,8 +4,10 @@ this module. Tokens become model records with spans; bulk row tokens are decoded
 
 from __future__ import annotations
 
+import gc
 import re
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -59,8 +61,24 @@ _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord
 
 def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None) -> Document:
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
-    result = parse_text(source, dialect)
-    return _Builder(source, dialect, profile, result).build()
+    with _collector_paused():
+        result = parse_text(source, dialect)
+        return _Builder(source, dialect, profile, result).build()
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Parsing and building allocate millions of small objects (tokens, trees, records),
+    none of them in reference cycles, all of them alive to the end: Python's cyclic
+    collector would walk them again and again as they pile up (half the time of a file of
+    10^5 objects). It is paused for the parse and the build, then left as it was."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 @dataclass(frozen=True, slots=True)

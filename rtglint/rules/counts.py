@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 
-import numpy as np
-
 from rtglint.dialect import Dialect
+from rtglint.model.batches import polygon_batches
 from rtglint.model.document import Count, Document, ObjectSection, PolygonSection, RowList
 from rtglint.model.finding import Finding, Related, pointer
 from rtglint.model.rows import NO_NUM_VERTS
@@ -264,20 +263,16 @@ def polygon_arity_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
     of indices and lose their place in the line; readers that pair `v`, `n` and `t` by
     position attach normals or coordinates to the wrong corners. Maya writes no num_verts;
     then only the `n`/`t` lists are compared."""
-    for obj in doc.objects:
-        if obj.polygon is None:
-            continue
-        rows = obj.polygon.rows
-        if len(rows) == 0:
-            continue
+    for batch in polygon_batches(doc):
+        rows = batch.rows
         vertices = rows.v.lengths()
         normals = rows.n.lengths()
         texcoords = rows.t.lengths()
         wrong_count = (rows.num_verts != NO_NUM_VERTS) & (rows.num_verts != vertices)
         wrong_normals = rows.n.present & (normals != vertices)
         wrong_texcoords = rows.t.present & (texcoords != vertices)
-        bad = np.flatnonzero(rows.valid & (wrong_count | wrong_normals | wrong_texcoords))
-        for r in bad.tolist():
+        bad = (rows.valid & (wrong_count | wrong_normals | wrong_texcoords)).nonzero()[0]
+        for obj, row, r in batch.locate(bad):
             parts = []
             if wrong_count[r]:
                 parts.append(f"num_verts is {int(rows.num_verts[r])}")
@@ -287,7 +282,7 @@ def polygon_arity_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
                 parts.append(f"t list has {int(texcoords[r])} indices")
             yield Finding(doc.source.line_span(int(rows.lines[r])),
                           {"mismatch": " and ".join(parts), "vertices": int(vertices[r])},
-                          pointer=pointer("objects", obj.index, "polygons", r))
+                          pointer=pointer("objects", obj.index, "polygons", row))
 
 
 @rule(

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rtglint.dialect import Dialect
+from rtglint.model.batches import polygon_batches, row_batches
 from rtglint.model.document import Document, FlagLine, HierarchyList, ObjectSection, RowList, Word
 from rtglint.model.finding import Finding, Related, pointer
 from rtglint.model.rows import IndexGroup, PolygonList
@@ -384,21 +385,16 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
         maya_habit = ctx.maya and letter == "N" and state.on
         if maya_variant != maya_habit:
             continue
-        for obj in doc.objects:
-            if obj.polygon is None or len(obj.polygon.rows) == 0:
-                continue
-            rows = obj.polygon.rows
+        relation = f"lacks its {letter} group" if state.on else f"has an {letter} group"
+        for batch in polygon_batches(doc):
+            rows = batch.rows
             present = _group_presence(rows, letter)
             offending = rows.valid & (~present if state.on else present)
-            found = _first_and_rest(offending)
-            if found is None:
-                continue
-            row, rest = found
-            relation = f"lacks its {letter} group" if state.on else f"has an {letter} group"
-            yield Finding(doc.source.line_span(int(rows.lines[row])),
-                          {"polygon": row, "relation": relation, "flag": name, "state": state.words,
-                           "others": _others(rest, "polygon", "this object"), "object": _object_label(obj)},
-                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related())
+            for obj, row, at, rest in batch.first_per_object(offending):
+                yield Finding(doc.source.line_span(int(rows.lines[at])),
+                              {"polygon": row, "relation": relation, "flag": name, "state": state.words,
+                               "others": _others(rest, "polygon", "this object"), "object": _object_label(obj)},
+                              pointer=pointer("objects", obj.index, "polygons", row), related=state.related())
 
 
 @rule(
@@ -471,30 +467,25 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
     if state.on is None:
         return
     relation = "lacks its index counter" if state.on else "has an index counter"
-    for obj in doc.objects:
-        where = f" of object {_object_label(obj)}"
-        for attribute, segment in _ROW_LISTS:
-            found: RowList | None = getattr(obj, attribute)
-            if found is None or len(found.rows) == 0:
-                continue
-            table = found.rows
-            hit = _first_and_rest(table.valid & (table.has_counter != state.on))
-            if hit is None:
-                continue
-            row, rest = hit
-            yield Finding(doc.source.token_span(int(table.lines[row]), 0),
-                          {"list": found.tag.text, "row": row, "where": where, "relation": relation,
-                           "state": state.words, "others": _others(rest, "row", "this list")},
-                          pointer=pointer("objects", obj.index, segment, row), related=state.related())
-        if obj.polygon is not None and len(obj.polygon.rows):
-            rows = obj.polygon.rows
-            hit = _first_and_rest(rows.valid & (rows.has_counter != state.on))
-            if hit is not None:
-                row, rest = hit
-                yield Finding(doc.source.token_span(int(rows.lines[row]), 0),
-                              {"list": "POLYGON", "row": row, "where": where, "relation": relation,
-                               "state": state.words, "others": _others(rest, "row", "this list")},
-                              pointer=pointer("objects", obj.index, "polygons", row), related=state.related())
+    for attribute, segment in _ROW_LISTS:
+        for batch in row_batches(doc, attribute):
+            table = batch.rows
+            for obj, row, at, rest in batch.first_per_object(table.valid & (table.has_counter != state.on)):
+                found: RowList | None = getattr(obj, attribute)
+                assert found is not None
+                yield Finding(doc.source.token_span(int(table.lines[at]), 0),
+                              {"list": found.tag.text, "row": row, "where": f" of object {_object_label(obj)}",
+                               "relation": relation, "state": state.words,
+                               "others": _others(rest, "row", "this list")},
+                              pointer=pointer("objects", obj.index, segment, row), related=state.related())
+    for polygon_batch in polygon_batches(doc):
+        rows = polygon_batch.rows
+        for obj, row, at, rest in polygon_batch.first_per_object(rows.valid & (rows.has_counter != state.on)):
+            yield Finding(doc.source.token_span(int(rows.lines[at]), 0),
+                          {"list": "POLYGON", "row": row, "where": f" of object {_object_label(obj)}",
+                           "relation": relation, "state": state.words,
+                           "others": _others(rest, "row", "this list")},
+                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related())
     for table_section in doc.texture_tables:
         offending = [e for e in table_section.entries if (e.index is not None) != state.on]
         if offending:

@@ -14,6 +14,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from rtglint.dialect import Dialect
+from rtglint.model.batches import Batch, polygon_batches, row_batches
 from rtglint.model.document import Document, ObjectSection, Real, TransformLine
 from rtglint.model.finding import Finding, Related, pointer
 from rtglint.model.rows import PolygonList, RowTable
@@ -92,12 +93,12 @@ def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
     return lengths, repeats
 
 
-def _repeat_findings(doc: Document, obj: ObjectSection, rows: np.ndarray,
-                     polygons: PolygonList) -> Iterator[Finding]:
-    """One finding per polygon row in ``rows``: its line, which indices repeat, and the
-    second occurrence of the first repeated index as related."""
-    for row in rows.tolist():
-        indices = polygons.v.of(row)
+def _repeat_findings(doc: Document, batch: Batch[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
+    """One finding per polygon (batch row in ``rows``): its line, which indices repeat, and
+    the second occurrence of the first repeated index as related."""
+    polygons = batch.rows
+    for obj, row, at in batch.locate(rows):
+        indices = polygons.v.of(at)
         seen: dict[int, int] = {}
         repeated: list[int] = []
         second: int | None = None
@@ -109,10 +110,10 @@ def _repeat_findings(doc: Document, obj: ObjectSection, rows: np.ndarray,
                     second = k
             else:
                 seen[index] = k
-        line = int(polygons.lines[row])
+        line = int(polygons.lines[at])
         related: tuple[Related, ...] = ()
         if second is not None:
-            span = doc.source.token_span(line, polygons.token_index(row, "v", second))
+            span = doc.source.token_span(line, polygons.token_index(at, "v", second))
             related = (Related(span, f"vertex {indices[second]} again"),)
         yield Finding(
             doc.source.line_span(line),
@@ -147,15 +148,13 @@ def degenerate_polygon(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     The one known deliberate case, an RTG 1.8 "Quads Only" triangle written as a quad
     with one vertex twice, is RTG608 (info) instead.
     """
-    for obj in doc.objects:
-        if obj.polygon is None or not len(obj.polygon.rows):
-            continue
-        polygons = obj.polygon.rows
+    for batch in polygon_batches(doc):
+        polygons = batch.rows
         lengths, repeats = _repeated_vertices(polygons)
         offending = polygons.valid & (lengths >= 3) & (repeats > 0)
         if ctx.dialect is Dialect.RTG18:
             offending &= ~_quad_triangles(lengths, repeats)
-        yield from _repeat_findings(doc, obj, np.flatnonzero(offending), polygons)
+        yield from _repeat_findings(doc, batch, offending.nonzero()[0])
 
 
 @rule(
@@ -177,13 +176,10 @@ def quad_written_as_triangle(doc: Document, ctx: RuleContext) -> Iterator[Findin
     "Tris & Quads" or "N-Sided" to get the triangle as a triangle. RTG 2.0 writes
     polygons as modelled, so there the same shape is an RTG601 warning.
     """
-    for obj in doc.objects:
-        if obj.polygon is None or not len(obj.polygon.rows):
-            continue
-        polygons = obj.polygon.rows
-        lengths, repeats = _repeated_vertices(polygons)
-        offending = polygons.valid & _quad_triangles(lengths, repeats)
-        yield from _repeat_findings(doc, obj, np.flatnonzero(offending), polygons)
+    for batch in polygon_batches(doc):
+        lengths, repeats = _repeated_vertices(batch.rows)
+        offending = batch.rows.valid & _quad_triangles(lengths, repeats)
+        yield from _repeat_findings(doc, batch, offending.nonzero()[0])
 
 
 # --- RTG602 -------------------------------------------------------------------------------------
@@ -202,14 +198,12 @@ def too_few_vertices(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     it comes from a hand edit or a damaged file, and readers that triangulate as a fan
     read past the polygon's indices. Delete the line (and fix the object's `p` count).
     """
-    for obj in doc.objects:
-        if obj.polygon is None or not len(obj.polygon.rows):
-            continue
-        polygons = obj.polygon.rows
+    for batch in polygon_batches(doc):
+        polygons = batch.rows
         lengths = polygons.v.lengths()
-        for row in np.flatnonzero(polygons.valid & (lengths < 3)).tolist():
-            yield Finding(doc.source.line_span(int(polygons.lines[row])),
-                          {"polygon": row, "object": _object_name(obj), "count": int(lengths[row])},
+        for obj, row, at in batch.locate((polygons.valid & (lengths < 3)).nonzero()[0]):
+            yield Finding(doc.source.line_span(int(polygons.lines[at])),
+                          {"polygon": row, "object": _object_name(obj), "count": int(lengths[at])},
                           pointer=pointer("objects", obj.index, "polygons", row))
 
 
@@ -231,32 +225,33 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     far above the rounding of `%f` output. Recompute the normals in the modeller (or
     normalise them) and export again.
     """
-    for obj in doc.objects:
-        if obj.normal is not None and len(obj.normal.rows):
-            rows = obj.normal.rows
-            values = rows.values[:, :3]
-            finite = np.isfinite(values).all(axis=1)
-            with np.errstate(invalid="ignore", over="ignore"):
-                length = np.sqrt(np.square(values).sum(axis=1))
-                bad = rows.valid & finite & (np.abs(length - 1.0) > NORMAL_TOLERANCE)
-            for row in np.flatnonzero(bad).tolist():
-                yield Finding(_row_values_span(doc, rows, row),
-                              {"what": f"NORMAL row {row}", "object": _object_name(obj),
-                               "length": _number(float(length[row]))},
-                              pointer=pointer("objects", obj.index, "normals", row))
-        if obj.polygon is not None and len(obj.polygon.rows):
-            polygons = obj.polygon.rows
-            values = polygons.normal
-            finite = np.isfinite(values).all(axis=1)
-            with np.errstate(invalid="ignore", over="ignore"):
-                length = np.sqrt(np.square(values).sum(axis=1))
-                bad = (polygons.valid & polygons.has_normal & finite
-                       & (np.abs(length - 1.0) > NORMAL_TOLERANCE))
-            for row in np.flatnonzero(bad).tolist():
-                yield Finding(_polygon_tail_span(doc, polygons, row, "N"),
-                              {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
-                               "length": _number(float(length[row]))},
-                              pointer=pointer("objects", obj.index, "polygons", row))
+    for batch in row_batches(doc, "normal"):
+        rows = batch.rows
+        values = rows.values[:, :3]
+        finite = np.isfinite(values).all(axis=1)
+        with np.errstate(invalid="ignore", over="ignore"):
+            length = np.sqrt(np.square(values).sum(axis=1))
+            bad = rows.valid & finite & (np.abs(length - 1.0) > NORMAL_TOLERANCE)
+        for obj, row, at in batch.locate(bad.nonzero()[0]):
+            yield Finding(_row_values_span(doc, rows, at),
+                          {"what": f"NORMAL row {row}", "object": _object_name(obj),
+                           "length": _number(float(length[at]))},
+                          pointer=pointer("objects", obj.index, "normals", row))
+    for polygon_batch in polygon_batches(doc):
+        polygons = polygon_batch.rows
+        if not polygons.has_normal.any():
+            continue
+        values = polygons.normal
+        finite = np.isfinite(values).all(axis=1)
+        with np.errstate(invalid="ignore", over="ignore"):
+            length = np.sqrt(np.square(values).sum(axis=1))
+            bad = (polygons.valid & polygons.has_normal & finite
+                   & (np.abs(length - 1.0) > NORMAL_TOLERANCE))
+        for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
+            yield Finding(_polygon_tail_span(doc, polygons, at, "N"),
+                          {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
+                           "length": _number(float(length[at]))},
+                          pointer=pointer("objects", obj.index, "polygons", row))
 
 
 # --- RTG604 -------------------------------------------------------------------------------------
@@ -288,34 +283,30 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     scale in the scene) and export again.
     """
     source = doc.source
-    for obj in doc.objects:
-        name = _object_name(obj)
-        for attribute, tag, segment in _ROW_LISTS:
-            listed = getattr(obj, attribute)
-            if listed is None or not len(listed.rows):
-                continue
-            rows: RowTable = listed.rows
+    for attribute, tag, segment in _ROW_LISTS:
+        for batch in row_batches(doc, attribute):
+            rows: RowTable = batch.rows
+            if np.isfinite(rows.values).all():
+                continue  # a shortcut only: NaN pads short and invalid rows
             columns = np.arange(rows.values.shape[1])[None, :]
             present = rows.valid[:, None] & (columns < rows.widths.astype(np.int64)[:, None])
-            mask = present & ~np.isfinite(rows.values)
-            for row, k in zip(*(a.tolist() for a in np.nonzero(mask)), strict=True):
-                span = source.token_span(int(rows.lines[row]), rows.value_token(row, k))
+            bad_rows, bad_columns = np.nonzero(present & ~np.isfinite(rows.values))
+            for (obj, row, at), k in zip(batch.locate(bad_rows), bad_columns.tolist(), strict=True):
+                span = source.token_span(int(rows.lines[at]), rows.value_token(at, k))
                 yield Finding(span, {"value": _token_text(doc, span),
-                                     "where": f"{tag} row {row} of {name}"},
+                                     "where": f"{tag} row {row} of {_object_name(obj)}"},
                               pointer=pointer("objects", obj.index, segment, row))
-        if obj.polygon is None or not len(obj.polygon.rows):
-            continue
-        polygons = obj.polygon.rows
+    for polygon_batch in polygon_batches(doc):
+        polygons = polygon_batch.rows
         for letter, present, values, label in (
             ("N", polygons.has_normal, polygons.normal, "the N normal"),
             ("C", polygons.color_tag > 0, polygons.color, "the colour"),
         ):
-            mask = (polygons.valid & present)[:, None] & ~np.isfinite(values)
-            for row, k in zip(*(a.tolist() for a in np.nonzero(mask)), strict=True):
-                line = int(polygons.lines[row])
-                span = source.token_span(line, polygons.token_index(row, letter, k))
+            bad_rows, bad_columns = np.nonzero((polygons.valid & present)[:, None] & ~np.isfinite(values))
+            for (obj, row, at), k in zip(polygon_batch.locate(bad_rows), bad_columns.tolist(), strict=True):
+                span = source.token_span(int(polygons.lines[at]), polygons.token_index(at, letter, k))
                 yield Finding(span, {"value": _token_text(doc, span),
-                                     "where": f"{label} of polygon {row} of {name}"},
+                                     "where": f"{label} of polygon {row} of {_object_name(obj)}"},
                               pointer=pointer("objects", obj.index, "polygons", row))
     for materials in doc.material_lists:
         for material in materials.materials:
@@ -440,24 +431,23 @@ def color_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     different colour. Maya writes alpha as `1` next to 0–255 RGB; any alpha in 0..255 is
     accepted. Clamp the colour in the scene and export again.
     """
-    for obj in doc.objects:
-        if obj.color is not None and len(obj.color.rows):
-            rows = obj.color.rows
-            columns = np.arange(rows.values.shape[1])[None, :]
-            present = columns < rows.widths.astype(np.int64)[:, None]
-            bad = rows.valid & (present & _outside(rows.values)).any(axis=1)
-            for row in np.flatnonzero(bad).tolist():
-                width = int(rows.widths[row])
-                color = " ".join(_number(float(v)) for v in rows.values[row, :width])
-                yield Finding(_row_values_span(doc, rows, row),
-                              {"what": f"COLOR row {row}", "object": _object_name(obj), "color": color},
-                              pointer=pointer("objects", obj.index, "colors", row))
-        if obj.polygon is not None and len(obj.polygon.rows):
-            polygons = obj.polygon.rows
-            bad = polygons.valid & (polygons.color_tag > 0) & _outside(polygons.color).any(axis=1)
-            for row in np.flatnonzero(bad).tolist():
-                color = " ".join(_number(float(v)) for v in polygons.color[row])
-                yield Finding(_polygon_tail_span(doc, polygons, row, "C"),
-                              {"what": f"the colour of polygon {row}", "object": _object_name(obj),
-                               "color": color},
-                              pointer=pointer("objects", obj.index, "polygons", row))
+    for batch in row_batches(doc, "color"):
+        rows = batch.rows
+        columns = np.arange(rows.values.shape[1])[None, :]
+        present = columns < rows.widths.astype(np.int64)[:, None]
+        bad = rows.valid & (present & _outside(rows.values)).any(axis=1)
+        for obj, row, at in batch.locate(bad.nonzero()[0]):
+            width = int(rows.widths[at])
+            color = " ".join(_number(float(v)) for v in rows.values[at, :width])
+            yield Finding(_row_values_span(doc, rows, at),
+                          {"what": f"COLOR row {row}", "object": _object_name(obj), "color": color},
+                          pointer=pointer("objects", obj.index, "colors", row))
+    for polygon_batch in polygon_batches(doc):
+        polygons = polygon_batch.rows
+        bad = polygons.valid & (polygons.color_tag > 0) & _outside(polygons.color).any(axis=1)
+        for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
+            color = " ".join(_number(float(v)) for v in polygons.color[at])
+            yield Finding(_polygon_tail_span(doc, polygons, at, "C"),
+                          {"what": f"the colour of polygon {row}", "object": _object_name(obj),
+                           "color": color},
+                          pointer=pointer("objects", obj.index, "polygons", row))

@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 
 import numpy as np
 
 from rtglint.dialect import Dialect
+from rtglint.model.batches import Batch, polygon_batches, row_batches
 from rtglint.model.document import (
     Count,
     Document,
     HierarchyNode,
     Material,
-    ObjectSection,
     RowList,
     Word,
 )
@@ -24,30 +24,31 @@ _BOTH = (Dialect.RTG18, Dialect.RTG20)
 
 
 # --- polygon indices ---------------------------------------------------------------------------
-def _index_out_of_range(doc: Document, letter: str, tag: str,
-                        rows_list: RowList | None, obj: ObjectSection) -> Iterator[Finding]:
-    """One finding per index of group ``letter`` outside ``rows_list`` (valid polygons only).
-    A missing list is reported by the count and flag rules; its indices are not checked."""
-    if obj.polygon is None or rows_list is None:
-        return
-    polygons = obj.polygon.rows
-    group = polygons.group(letter)
-    if group.index.size == 0:
-        return
-    size = len(rows_list.rows)
-    bad = np.flatnonzero((group.index < 0) | (group.index >= size))
-    if bad.size == 0:
-        return
-    owners = group.rows_of_entries()[bad]
-    keep = polygons.valid[owners]
-    related = (Related(rows_list.tag.span, f"{tag} list starts here"),)
-    for entry, row in zip(bad[keep].tolist(), owners[keep].tolist(), strict=True):
-        k = entry - int(group.start[row])
-        line = int(polygons.lines[row])
-        yield Finding(doc.source.token_span(line, polygons.token_index(row, letter, k)),
-                      {"index": int(group.index[entry]), "rows": size},
-                      pointer=pointer("objects", obj.index, "polygons", row, letter, k),
-                      related=related)
+def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) -> Iterator[Finding]:
+    """One finding per index of group ``letter`` outside its object's ``attribute`` list
+    (valid polygons only). A missing list is reported by the count and flag rules; its
+    indices are not checked."""
+    for batch in polygon_batches(doc):
+        polygons = batch.rows
+        group = polygons.group(letter)
+        if group.index.size == 0:
+            continue
+        lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
+        sizes = batch.per_row([len(found.rows) if found is not None else -1 for found in lists])
+        owners = group.rows_of_entries()
+        limit = sizes[owners]
+        index = group.index
+        bad = ((limit >= 0) & ((index < 0) | (index >= limit)) & polygons.valid[owners]).nonzero()[0]
+        if bad.size == 0:
+            continue
+        for entry, (obj, row, at) in zip(bad.tolist(), batch.locate(owners[bad]), strict=True):
+            found = getattr(obj, attribute)
+            k = entry - int(group.start[at])
+            line = int(polygons.lines[at])
+            yield Finding(doc.source.token_span(line, polygons.token_index(at, letter, k)),
+                          {"index": int(index[entry]), "rows": len(found.rows)},
+                          pointer=pointer("objects", obj.index, "polygons", row, letter, k),
+                          related=(Related(found.tag.span, f"{tag} list starts here"),))
 
 
 @rule(
@@ -73,8 +74,7 @@ def vertex_index_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Findi
     makes C readers read past the end of the vertex array (a crash or garbage geometry);
     it usually means vertices were deleted by hand or objects were spliced. Indices are
     checked against the rows actually present, not the `v<N>` counter."""
-    for obj in doc.objects:
-        yield from _index_out_of_range(doc, "v", "VERTEX", obj.vertex, obj)
+    yield from _index_out_of_range(doc, "v", "VERTEX", "vertex")
 
 
 @rule(
@@ -99,8 +99,7 @@ def normal_index_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Findi
     """Normal indices are 0-based into the object's NORMAL list, which may be longer or
     shorter than VERTEX (Maya writes one normal per face-vertex). An index outside it reads
     past the normal array in C readers and lights the polygon with garbage."""
-    for obj in doc.objects:
-        yield from _index_out_of_range(doc, "n", "NORMAL", obj.normal, obj)
+    yield from _index_out_of_range(doc, "n", "NORMAL", "normal")
 
 
 @rule(
@@ -127,8 +126,7 @@ def texcoord_index_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Fin
     """Texture-coordinate indices are 0-based into the object's TEXCOORD list. An index
     outside it reads past the array in C readers and maps the texture with garbage
     coordinates."""
-    for obj in doc.objects:
-        yield from _index_out_of_range(doc, "t", "TEXCOORD", obj.texcoord, obj)
+    yield from _index_out_of_range(doc, "t", "TEXCOORD", "texcoord")
 
 
 def _entry_keys(counts: Iterable[Count | None]) -> dict[int, int]:
@@ -285,13 +283,6 @@ def material_name_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
 
 
 # --- index counters ----------------------------------------------------------------------------
-def _first_bad_counter(rows: RowTable | PolygonList) -> int | None:
-    """The first row whose leading index counter is not its position in the list."""
-    positions = np.arange(len(rows), dtype=np.int64)
-    bad = np.flatnonzero(rows.valid & rows.has_counter & (rows.counters != positions))
-    return int(bad[0]) if bad.size else None
-
-
 def _first_bad_count(what: str, numbered: Iterable[tuple[Count | None, str]]) -> Iterator[Finding]:
     """The first written index (MATERIAL k, a texture entry's index) that is not its position."""
     for position, (count, where) in enumerate(numbered):
@@ -323,19 +314,20 @@ def index_counter_sequence(doc: Document, ctx: RuleContext) -> Iterator[Finding]
     of each line), so a wrong counter is invisible to them but means rows were deleted,
     duplicated or reordered by hand, and a human reading the indices is misled. Only the
     first offending counter of each list is reported; renumber the list."""
-    for obj in doc.objects:
-        for tag, part, section in (("VERTEX", "vertices", obj.vertex), ("NORMAL", "normals", obj.normal),
-                                   ("TEXCOORD", "texcoords", obj.texcoord), ("COLOR", "colors", obj.color),
-                                   ("POLYGON", "polygons", obj.polygon)):
-            if section is None:
+    lists: tuple[tuple[str, str, Sequence[Batch[RowTable]] | Sequence[Batch[PolygonList]]], ...] = (
+        ("VERTEX", "vertices", row_batches(doc, "vertex")), ("NORMAL", "normals", row_batches(doc, "normal")),
+        ("TEXCOORD", "texcoords", row_batches(doc, "texcoord")), ("COLOR", "colors", row_batches(doc, "color")),
+        ("POLYGON", "polygons", polygon_batches(doc)))
+    for tag, part, batches in lists:
+        for batch in batches:
+            rows = batch.rows
+            if not rows.has_counter.any():
                 continue
-            rows = section.rows
-            row = _first_bad_counter(rows)
-            if row is None:
-                continue
-            yield Finding(doc.source.token_span(int(rows.lines[row]), 0),
-                          {"list": tag, "actual": int(rows.counters[row]), "expected": row},
-                          pointer=pointer("objects", obj.index, part, row))
+            wrong = rows.valid & rows.has_counter & (rows.counters != batch.local_rows())
+            for obj, row, at, _ in batch.first_per_object(wrong):
+                yield Finding(doc.source.token_span(int(rows.lines[at]), 0),
+                              {"list": tag, "actual": int(rows.counters[at]), "expected": row},
+                              pointer=pointer("objects", obj.index, part, row))
     for materials in doc.material_lists:
         yield from _first_bad_count("MATERIAL", ((m.index, m.pointer) for m in materials.materials))
     for table in doc.texture_tables:
