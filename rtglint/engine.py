@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rtglint import __version__
+from rtglint.collector import collector_paused
 from rtglint.companions import Consulted, ConsultedResources
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.dialect import Dialect, Profile, sniff_dialect, sniff_profile
@@ -104,6 +105,16 @@ def lint_bytes(
     resources: Resources | None = None,
 ) -> FileResult:
     """Lint one file's bytes. Never raises for any input."""
+    with collector_paused():
+        return _lint_bytes(data, path, options, resources)
+
+
+def _lint_bytes(
+    data: bytes,
+    path: str,
+    options: LintOptions | None,
+    resources: Resources | None,
+) -> FileResult:
     options = options or LintOptions()
     if len(data) > options.max_file_size:
         diagnostic = _engine_diagnostic(

@@ -16,8 +16,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "rtglint"
 
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("source", ("rtglint", "rtglint.source", "rtglint.model.finding", "rtglint.reading")),
-    ("grammar", ("rtglint.dialect", "rtglint.parse.grammars", "rtglint.parse.blocks")),
+    ("source", ("rtglint", "rtglint.source", "rtglint.model.finding", "rtglint.reading",
+                "rtglint.collector")),
+    ("grammar", ("rtglint.dialect", "rtglint.parse.grammars")),
     ("model", ("rtglint.model", "rtglint.parse")),
     ("rules", ("rtglint.registry", "rtglint.rules", "rtglint.resources", "rtglint.selection")),
     ("diagnostics", ("rtglint.diagnostics", "rtglint.engine", "rtglint.rulebook", "rtglint.baseline",

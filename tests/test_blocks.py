@@ -1,40 +1,73 @@
-"""Objects read whole (``rtglint/parse/blocks.py``) give exactly the parse of the grammar.
+"""Objects read whole (``rtglint/parse/blocks.py``) give exactly the document of the grammar.
 
 Every input is parsed twice: as rtglint parses it (objects of the common shape read in one
-OBJECT_BLOCK token, their subtree kept aside) and token by token through the LALR parser.
-The trees must be the same, node for node and token for token with every position, and the
-issues the same. Inputs: the examples, the real corpus (when ``../shared`` is there), every
+OBJECT_BLOCK token) and token by token through the LALR parser. The documents must be the
+same field by field (every word with its span, every array with its dtype and values), the
+trees around the objects the same, and the issues the same. Inputs: the examples, the real corpus (when ``../shared`` is there), every
 rule fixture, generated files of every dialect and the fuzzing campaign's mutations.
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import tomllib
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given
 from lark import Token, Tree
 from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
 
-from rtglint.dialect import Dialect, sniff_dialect
-from rtglint.parse import blocks, recovery
-from rtglint.parse.blocks import BLOCK
+from rtglint.dialect import Dialect, sniff_dialect, sniff_profile
+from rtglint.parse import blocks, document, recovery
+from rtglint.parse.blocks import BLOCK, ObjectText
 from rtglint.reading import decode
+from rtglint.source import SourceText
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
 
 
-def _shape(node: object, kept: dict[int, Tree]) -> object:
-    """A comparable form of a subtree, with OBJECT_BLOCK tokens replaced by their subtree."""
+def same_document(a: object, b: object, where: str = "document") -> None:
+    """``a`` and ``b`` are equal: dataclasses field by field, arrays by dtype, shape and
+    values (NaN equal to NaN)."""
+    assert type(a) is type(b), f"{where}: {type(a).__name__} != {type(b).__name__}"
+    if isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray)
+        assert a.dtype == b.dtype and a.shape == b.shape, f"{where}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{where}: {a} != {b}"
+    elif isinstance(a, SourceText):
+        assert a.text == b.text  # type: ignore[attr-defined]
+    elif dataclasses.is_dataclass(a):
+        for f in dataclasses.fields(a):
+            if f.compare:
+                same_document(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b), f"{where}: {len(a)} != {len(b)}"  # type: ignore[arg-type]
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):  # type: ignore[call-overload]
+            same_document(x, y, f"{where}[{k}]")
+    elif isinstance(a, dict):
+        assert a.keys() == b.keys(), where  # type: ignore[attr-defined]
+        for key in a:
+            same_document(a[key], b[key], f"{where}[{key!r}]")  # type: ignore[index]
+    elif isinstance(a, float) and a != a:
+        assert b != b, f"{where}: nan != {b!r}"
+    else:
+        assert a == b, f"{where}: {a!r} != {b!r}"
+
+
+def _outline(node: object) -> object:
+    """The tree around the objects: rule names, and tokens with their places."""
     if isinstance(node, Tree):
-        return (str(node.data), [_shape(child, kept) for child in node.children])
+        if str(node.data) == "object_section":
+            return "object"
+        return (str(node.data), [_outline(child) for child in node.children])
     assert isinstance(node, Token)
     if node.type == BLOCK:
-        return _shape(kept[node.start_pos or 0], kept)
+        return "object"
     return (node.type, str(node), node.start_pos, node.line, node.column, node.end_line,
             node.end_column, node.end_pos)
 
@@ -42,33 +75,32 @@ def _shape(node: object, kept: dict[int, Tree]) -> object:
 def _parse(data: bytes, dialect: Dialect | None, whole: bool) -> tuple[object, object, int]:
     source = decode(data, "x.rtg").source
     if source is None:  # binary: nothing is parsed
-        return [], [], 0
+        return None, [], 0
     dialect = dialect or sniff_dialect(source.text) or Dialect.RTG20
-    if whole:
-        result = recovery.parse_text(source, dialect)
-    else:
-        saved = recovery.collecting
+    profile = sniff_profile(source.text, dialect)
+    saved = recovery.collecting
+    if not whole:
         recovery.collecting = _token_by_token  # type: ignore[assignment]
-        try:
-            result = recovery.parse_text(source, dialect)
-        finally:
-            recovery.collecting = saved  # type: ignore[assignment]
+    try:
+        result = recovery.parse_text(source, dialect)
+        doc = document.parse_document(source, dialect, profile)
+    finally:
+        recovery.collecting = saved  # type: ignore[assignment]
+    if not whole:
         assert not result.blocks
-    trees = [_shape(tree, result.blocks) for tree in result.trees]
-    issues = [(i.code, i.finding.span, sorted(map(str, i.finding.args.items()))) for i in result.issues]
-    return trees, issues, len(result.blocks)
+    return doc, [_outline(tree) for tree in result.trees], len(result.blocks)
 
 
 @contextlib.contextmanager
-def _token_by_token() -> Iterator[dict[int, Tree]]:
+def _token_by_token() -> Iterator[dict[int, ObjectText]]:
     yield {}  # the lexer is not told to read objects whole
 
 
 def assert_same_parse(data: bytes, dialect: Dialect | None = None) -> int:
-    whole_trees, whole_issues, read_whole = _parse(data, dialect, whole=True)
-    trees, issues, _ = _parse(data, dialect, whole=False)
-    assert whole_trees == trees
-    assert whole_issues == issues
+    whole_doc, whole_outline, read_whole = _parse(data, dialect, whole=True)
+    doc, outline, _ = _parse(data, dialect, whole=False)
+    assert whole_outline == outline
+    same_document(whole_doc, doc)
     return read_whole
 
 

@@ -11,10 +11,9 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import given
-from test_blocks import EXAMPLES, FIXTURES
+from test_blocks import EXAMPLES, FIXTURES, same_document
 from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
 
 from rtglint.dialect import Dialect, sniff_dialect, sniff_profile
@@ -22,35 +21,9 @@ from rtglint.model.document import Document
 from rtglint.model.finding import Issue
 from rtglint.parse import document
 from rtglint.reading import decode
-from rtglint.source import SourceText
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
-
-
-def _same(a: object, b: object, where: str = "document") -> None:
-    assert type(a) is type(b), f"{where}: {type(a).__name__} != {type(b).__name__}"
-    if isinstance(a, np.ndarray):
-        assert isinstance(b, np.ndarray)
-        assert a.dtype == b.dtype and a.shape == b.shape, f"{where}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
-        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{where}: {a} != {b}"
-    elif isinstance(a, SourceText):
-        assert a.text == b.text  # type: ignore[attr-defined]
-    elif dataclasses.is_dataclass(a):
-        for f in dataclasses.fields(a):
-            _same(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
-    elif isinstance(a, (tuple, list)):
-        assert len(a) == len(b), f"{where}: {len(a)} != {len(b)}"  # type: ignore[arg-type]
-        for k, (x, y) in enumerate(zip(a, b, strict=True)):  # type: ignore[call-overload]
-            _same(x, y, f"{where}[{k}]")
-    elif isinstance(a, dict):
-        assert a.keys() == b.keys(), where  # type: ignore[attr-defined]
-        for key in a:
-            _same(a[key], b[key], f"{where}[{key!r}]")  # type: ignore[index]
-    elif isinstance(a, float) and a != a:
-        assert b != b, f"{where}: nan != {b!r}"
-    else:
-        assert a == b, f"{where}: {a!r} != {b!r}"
 
 
 def _build(data: bytes, dialect: Dialect | None) -> Document | None:
@@ -82,7 +55,7 @@ def assert_same_document(data: bytes, dialect: Dialect | None = None) -> None:
         assert together is alone
         return
     # the issues of lists decoded later are reported later: the report sorts them anyway
-    _same(_sorted_issues(together), _sorted_issues(alone))
+    same_document(_sorted_issues(together), _sorted_issues(alone))
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)

@@ -9,8 +9,9 @@ first tries to read the whole object with patterns composed of the dialect's own
 (``OBJECT_START``, ``NAME``, ``COUNTER``, ``USES_MATERIAL``, ``INT``, the list tags,
 ``SPACE_WORD``, ``ROWS``, ``OBJECT_END``, ``_NL``; nothing about them is written twice).
 When every line of the object matches, it hands the parser one ``OBJECT_BLOCK`` token and
-keeps, beside it, the ``object_section`` subtree the parser would have built from those
-tokens, token for token with the same positions (``tests/test_blocks.py`` checks that).
+keeps, beside it, what the builder takes from an object (:class:`ObjectText`: its words
+with their places, and its lists' rows), so the builder makes the same object section
+from either (``tests/test_blocks.py`` compares the documents).
 An object that does not match in full is lexed token by token as before, so every syntax
 error is still found, reported and recovered from by the grammar.
 """
@@ -21,24 +22,62 @@ import re
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from rtglint.model.document import Word
+from rtglint.parse.grammars import ROWS_END, ROWS_START
+from rtglint.parse.rows import RowPiece
+from rtglint.source import Span
+
 if TYPE_CHECKING:
-    from lark import Lark, Token, Tree
+    from lark import Lark, Token
 
 BLOCK = "OBJECT_BLOCK"
 _LIST_KIND = {"VERTEX": "vertex_list", "COLOR": "color_list", "NORMAL": "normal_list",
               "TEXCOORD": "texcoord_list", "POLYGON": "polygon_list"}
 
-# The subtrees of the OBJECT_BLOCK tokens of the parse under way, by the token's offset.
-_BLOCKS: ContextVar[dict[int, Tree] | None] = ContextVar("rtglint_object_blocks", default=None)
+
+
+@dataclass(frozen=True, slots=True)
+class ListText:
+    """A VERTEX, COLOR, NORMAL, TEXCOORD or POLYGON list as written."""
+
+    kind: str  # vertex_list, color_list, normal_list, texcoord_list, polygon_list
+    tag: Word
+    space: Word | None  # VERTEX local|world
+    pieces: tuple[RowPiece, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class UsesText:
+    tag: Word
+    index: Word | None
+    name: Word | None
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectText:
+    """An object section as written: what the builder makes an ObjectSection of."""
+
+    start: Word
+    name: Word | None
+    counters: tuple[Word, ...]
+    uses: UsesText | None
+    lists: tuple[ListText, ...]
+    end: Word | None
+    end_name: Word | None
+
+
+# The objects read whole in the parse under way, by the offset of their OBJECT_BLOCK token.
+_BLOCKS: ContextVar[dict[int, ObjectText] | None] = ContextVar("rtglint_object_blocks", default=None)
 
 
 @contextmanager
-def collecting() -> Iterator[dict[int, Tree]]:
-    """Read objects whole during the parse this encloses; yields their subtrees by offset.
-    Outside it the lexer reads objects token by token."""
-    blocks: dict[int, Tree] = {}
+def collecting() -> Iterator[dict[int, ObjectText]]:
+    """Read objects whole during the parse this encloses; yields them by offset. Outside
+    it the lexer reads objects token by token."""
+    blocks: dict[int, ObjectText] = {}
     reset = _BLOCKS.set(blocks)
     try:
         yield blocks
@@ -47,13 +86,9 @@ def collecting() -> Iterator[dict[int, Tree]]:
 
 
 class ObjectReader:
-    """The object patterns of one grammar, and the reader that builds the subtree."""
+    """The object patterns of one grammar, and the reader that takes an object apart."""
 
     def __init__(self, lark: Lark) -> None:
-        from lark import Token, Tree
-
-        self.token = Token
-        self.tree = Tree
         names = {t.name for t in lark.terminals}
 
         def term(name: str) -> str:
@@ -70,22 +105,19 @@ class ObjectReader:
         tags = "|".join(term(t) for t in _LIST_KIND)
         self.list_line = re.compile(rf"(?P<tag>{tags})(?:{sep}(?P<space>{term('SPACE_WORD')}))?{end}")
         self.end = re.compile(rf"(?P<tag>{term('OBJECT_END')})(?:{sep}(?P<name>{term('NAME')}))?{end}")
-        from rtglint.parse.grammars import ROWS_END, ROWS_START
-
-        self.rows_start = ROWS_START
-        self.rows_end = ROWS_END
 
     def read(self, text: str, pos: int, limit: int, line: int, line_start: int
-             ) -> tuple[Tree, int, int, int] | None:
-        """The ``object_section`` subtree of the object at ``pos`` and where it ends
-        (offset, line, start of that line); None unless the whole object matches."""
-        Token = self.token
-        Tree = self.tree
+             ) -> tuple[ObjectText, int, int, int] | None:
+        """The object at ``pos`` and where it ends (offset, line, start of that line); None
+        unless the whole object matches."""
 
-        def token(kind: str, match: re.Match[str], group: str) -> Token:
+        def word(match: re.Match[str], group: str) -> Word:
             start, stop = match.span(group)
             column = start - line_start + 1
-            return Token(kind, match.group(group), start, line, column, line, column + stop - start, stop)
+            return Word(match.group(group), Span(line, column, line, column + stop - start))
+
+        def optional(match: re.Match[str], group: str) -> Word | None:
+            return word(match, group) if match.start(group) >= 0 else None
 
         def next_line(match: re.Match[str]) -> None:
             nonlocal pos, line, line_start
@@ -97,57 +129,59 @@ class ObjectReader:
         head = self.header.match(text, pos, limit)
         if head is None:
             return None
-        children: list[Any] = [token("OBJECT_START", head, "tag"), token("NAME", head, "name")]
+        start_word, name = word(head, "tag"), word(head, "name")
+        counters: tuple[Word, ...] = ()
         if head.start("counters") < head.end("counters"):
             # up to the end of the line: a terminal's look-ahead must see the blank after it
-            children.extend(token("COUNTER", m, "counter")
-                            for m in self.counter.finditer(text, head.start("counters"), head.end()))
+            counters = tuple(word(m, "counter")
+                             for m in self.counter.finditer(text, head.start("counters"), head.end()))
         next_line(head)
-        uses = self.uses.match(text, pos, limit) if self.uses is not None else None
-        if uses is not None:
-            parts = [token("USES_MATERIAL", uses, "tag"), token("INT", uses, "index")]
-            if uses.group("name") is not None:
-                parts.append(token("NAME", uses, "name"))
-            children.append(Tree("uses_material", parts))
-            next_line(uses)
+        uses: UsesText | None = None
+        found = self.uses.match(text, pos, limit) if self.uses is not None else None
+        if found is not None:
+            uses = UsesText(word(found, "tag"), word(found, "index"), optional(found, "name"))
+            next_line(found)
+        lists: list[ListText] = []
         while True:
             listed = self.list_line.match(text, pos, limit)
             if listed is None:
                 break
-            tag = listed.group("tag")
-            parts = [token(tag, listed, "tag")]
-            if listed.group("space") is not None:
-                if tag != "VERTEX":
-                    return None
-                parts.append(token("SPACE_WORD", listed, "space"))
+            tag = word(listed, "tag")
+            space = optional(listed, "space")
+            if space is not None and tag.text != "VERTEX":
+                return None
             next_line(listed)
-            if self.rows_start.match(text, pos, limit):
-                found = self.rows_end.search(text, pos, limit)
-                if found is None:  # rows to the end of the file: no OBJECT_END
+            pieces: tuple[RowPiece, ...] = ()
+            if ROWS_START.match(text, pos, limit):
+                rows_end = ROWS_END.search(text, pos, limit)
+                if rows_end is None:  # rows to the end of the file: no OBJECT_END
                     return None
-                stop = found.end()
-                rows = Token("ROWS", "", pos, line, pos - line_start + 1)
+                stop = rows_end.end()
+                pieces = (RowPiece(text, line, False, pos, stop),)
                 line += text.count("\n", pos, stop)
                 line_start = text.rfind("\n", pos, stop) + 1
-                rows.end_line, rows.end_column, rows.end_pos = line, stop - line_start + 1, stop
-                parts.append(rows)
                 pos = stop
-            children.append(Tree(_LIST_KIND[tag], parts))
+            lists.append(ListText(_LIST_KIND[tag.text], tag, space, pieces))
         closing = self.end.match(text, pos, limit)
         if closing is None:
             return None
-        parts = [token("OBJECT_END", closing, "tag")]
-        if closing.group("name") is not None:
-            parts.append(token("NAME", closing, "name"))
-        children.append(Tree("object_end", parts))
+        read = ObjectText(start_word, name, counters, uses, tuple(lists), word(closing, "tag"),
+                          optional(closing, "name"))
         next_line(closing)
-        return Tree("object_section", children), pos, line, line_start
+        return read, pos, line, line_start
+
+
+_READY: set[int] = set()  # id() of the parsers whose lexers read objects whole
 
 
 def read_objects_whole(lark: Lark) -> None:
-    """Let the lexer states that may begin a section read an object in one token."""
+    """Let the lexer states of ``lark`` that may begin a section read an object in one
+    token (once per parser; the parsers are built once and kept)."""
     from lark import Token
 
+    if id(lark) in _READY:
+        return
+    _READY.add(id(lark))
     lexer = getattr(lark.parser, "lexer", None)
     states = getattr(lexer, "lexers", None)
     if not states or "OBJECT_START" not in {t.name for t in lark.terminals}:
@@ -169,13 +203,13 @@ def read_objects_whole(lark: Lark) -> None:
             read = reader.read(whole, pos, lex_state.text.end, counter.line, counter.line_start_pos)
             if read is None:
                 return regular(lex_state, parser_state)
-            tree, end, line, line_start = read
+            found, end, line, line_start = read
             token = Token(BLOCK, "", pos, counter.line, counter.column)
             counter.line, counter.line_start_pos, counter.char_pos = line, line_start, end
             counter.column = end - line_start + 1
             token.end_line, token.end_column, token.end_pos = counter.line, counter.column, end
             lex_state.last_token = token
-            blocks[pos] = tree
+            blocks[pos] = found
             return token
 
         basic.next_token = next_token

@@ -4,15 +4,14 @@ this module. Tokens become model records with spans; bulk row tokens are decoded
 
 from __future__ import annotations
 
-import gc
 import re
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TypeVar
 
 from lark import Token, Tree
 
+from rtglint.collector import collector_paused
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.document import (
     AnimationList,
@@ -45,7 +44,7 @@ from rtglint.model.document import (
 )
 from rtglint.model.finding import Finding, Issue, pointer
 from rtglint.model.rows import PolygonList, RowTable
-from rtglint.parse.blocks import BLOCK
+from rtglint.parse.blocks import BLOCK, ListText, ObjectText, UsesText
 from rtglint.parse.grammars import row_pattern
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_polygons, decode_rows
@@ -61,24 +60,9 @@ _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord
 
 def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None) -> Document:
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
-    with _collector_paused():
+    with collector_paused():  # nothing here is in a cycle
         result = parse_text(source, dialect)
         return _Builder(source, dialect, profile, result).build()
-
-
-@contextmanager
-def _collector_paused() -> Iterator[None]:
-    """Parsing and building allocate millions of small objects (tokens, trees, records),
-    none of them in reference cycles, all of them alive to the end: Python's cyclic
-    collector would walk them again and again as they pile up (half the time of a file of
-    10^5 objects). It is paused for the parse and the build, then left as it was."""
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was_enabled:
-            gc.enable()
 
 
 @dataclass(frozen=True, slots=True)
@@ -154,16 +138,18 @@ class _Builder:
         return Word(str(token), token_span(token))
 
     def count(self, token: Token | None) -> Count | None:
-        if self.missing(token):
+        return self.count_of(self.word(token))
+
+    def count_of(self, word: Word | None) -> Count | None:
+        if word is None:
             return None
-        assert token is not None
-        text = str(token)
+        text = word.text
         value: int | None = int(text)
         if value is not None and abs(value) > INT32_MAX:
-            self.issues.append(Issue("RTG106", Finding(token_span(token), {
+            self.issues.append(Issue("RTG106", Finding(word.span, {
                 "what": f"{text} does not fit in a 32-bit integer"})))
             value = None
-        return Count(text, value, token_span(token))
+        return Count(text, value, word.span)
 
     def reals(self, token: Token | None) -> tuple[Real, ...]:
         """The numbers of a VEC3/VEC4/MAT16/REAL token, each with its own span."""
@@ -221,8 +207,8 @@ class _Builder:
                     handler = handlers.get(str(section.data))
                     if handler is not None:
                         handler(section)
-                elif section.type == BLOCK:  # an object read whole: its subtree is kept aside
-                    self.object_section(self.result.blocks[section.start_pos or 0])
+                elif section.type == BLOCK:  # an object read whole (rtglint.parse.blocks)
+                    self.object_text(self.result.blocks[section.start_pos or 0])
         self.small.decode()
         return Document(
             dialect=self.dialect,
@@ -338,70 +324,86 @@ class _Builder:
         ))
 
     # -- objects --------------------------------------------------------------------------
-    def object_counter(self, token: Token) -> ObjectCounter:
-        text = str(token)
+    def object_counter(self, word: Word) -> ObjectCounter:
+        text = word.text
         value: int | None = int(text[1:])
         if value is not None and value > INT32_MAX:
-            self.issues.append(Issue("RTG106", Finding(token_span(token), {
+            self.issues.append(Issue("RTG106", Finding(word.span, {
                 "what": f"the counter {text} does not fit in a 32-bit integer"})))
             value = None
-        return ObjectCounter(text[0], value, token_span(token), text)
+        return ObjectCounter(text[0], value, word.span, text)
 
     def object_section(self, tree: Tree) -> None:
-        index = len(self.objects)
-        path = pointer("objects", index)
+        """An object the parser read token by token: its words and rows, then the section."""
         start = self.first(tree, "OBJECT_START")
         assert start is not None
-        lists: dict[str, tuple[Word, Word | None, RowTable | Pending]] = {}
-        polygon: tuple[Word, PolygonList | Pending] | None = None
-        uses: UsesMaterial | None = None
+        uses: UsesText | None = None
+        lists: list[ListText] = []
         end_tag: Word | None = None
         end_name: Word | None = None
-        counters_on = self.flag_on("SHOW_INDEX_COUNTERS")
         for child in self.subtrees(tree):
             kind = str(child.data)
             if kind == "uses_material":
                 tag = child.children[0]
                 assert isinstance(tag, Token)
-                uses = UsesMaterial(Word(str(tag), token_span(tag)), self.count(self.first(child, "INT")),
-                                    self.word(self.first(child, "NAME")))
+                uses = UsesText(Word(str(tag), token_span(tag)), self.word(self.first(child, "INT")),
+                                self.word(self.first(child, "NAME")))
             elif kind == "object_end":
                 end_tag = self.word(self.first(child, "OBJECT_END"))
                 end_name = self.word(self.first(child, "NAME"))
-            elif kind == "polygon_list":
+            elif kind in _ROW_TERMINAL:
                 tag = child.children[0]
                 assert isinstance(tag, Token)
-                if polygon is None:
-                    pieces = self.pieces(child)
-                    check = self.row_check(kind, str(tag))
-                    polygon = (Word(str(tag), token_span(tag)),
-                               self.small.polygons(pieces[0], counters_on, check) if gatherable(pieces)
-                               else decode_polygons(pieces, counters_on=counters_on, check=check))
-                else:
+                lists.append(ListText(kind, Word(str(tag), token_span(tag)),
+                                      self.word(self.first(child, "SPACE_WORD")), tuple(self.pieces(child))))
+        self.object_text(ObjectText(
+            start=Word(str(start), token_span(start)),
+            name=self.word(self.first(tree, "NAME")),
+            counters=tuple(Word(str(t), token_span(t)) for t in self.tokens(tree, "COUNTER")),
+            uses=uses,
+            lists=tuple(lists),
+            end=end_tag,
+            end_name=end_name,
+        ))
+
+    def object_text(self, text: ObjectText) -> None:
+        """An object section from its words and rows (read whole or token by token)."""
+        index = len(self.objects)
+        path = pointer("objects", index)
+        lists: dict[str, tuple[Word, Word | None, RowTable | Pending]] = {}
+        polygon: tuple[Word, PolygonList | Pending] | None = None
+        counters_on = self.flag_on("SHOW_INDEX_COUNTERS")
+        for listed in text.lists:
+            kind, tag, pieces = listed.kind, listed.tag, listed.pieces
+            if kind == "polygon_list":
+                if polygon is not None:
                     self.duplicate_list(tag, polygon[0], path)
-            elif kind in _ROW_WIDTH:
-                tag = child.children[0]
-                assert isinstance(tag, Token)
-                if kind in lists:
-                    self.duplicate_list(tag, lists[kind][0], path)
                     continue
-                width = _ROW_WIDTH[kind]
-                max_width = 4 if kind == "color_list" else width
-                pieces = self.pieces(child)
-                check = self.row_check(kind, str(tag))
-                table = (self.small.rows(pieces[0], width, max_width, counters_on, check) if gatherable(pieces)
-                         else decode_rows(pieces, width, counters_on=counters_on, check=check,
-                                          max_width=max_width))
-                lists[kind] = (Word(str(tag), token_span(tag)), self.word(self.first(child, "SPACE_WORD")), table)
+                check = self.row_check(kind, tag.text)
+                polygon = (tag, self.small.polygons(pieces[0], counters_on, check) if gatherable(pieces)
+                           else decode_polygons(pieces, counters_on=counters_on, check=check))
+                continue
+            if kind in lists:
+                self.duplicate_list(tag, lists[kind][0], path)
+                continue
+            width = _ROW_WIDTH[kind]
+            max_width = 4 if kind == "color_list" else width
+            check = self.row_check(kind, tag.text)
+            table = (self.small.rows(pieces[0], width, max_width, counters_on, check) if gatherable(pieces)
+                     else decode_rows(pieces, width, counters_on=counters_on, check=check, max_width=max_width))
+            lists[kind] = (tag, listed.space, table)
+        uses = None
+        if text.uses is not None:
+            uses = UsesMaterial(text.uses.tag, self.count_of(text.uses.index), text.uses.name)
         self.objects.append(_ObjectParts(
             lists=lists,
             polygon=polygon,
-            start=Word(str(start), token_span(start)),
-            name=self.word(self.first(tree, "NAME")),
-            counters=tuple(self.object_counter(t) for t in self.tokens(tree, "COUNTER")),
+            start=text.start,
+            name=text.name,
+            counters=tuple(self.object_counter(w) for w in text.counters),
             uses_material=uses,
-            end=end_tag,
-            end_name=end_name,
+            end=text.end,
+            end_name=text.end_name,
             pointer=path,
             index=index,
         ))
@@ -410,11 +412,11 @@ class _Builder:
         pattern = row_pattern(self.dialect, _ROW_TERMINAL[kind])
         return RowCheck(tag, pattern, self.dialect, self.source, self.issues.append)
 
-    def duplicate_list(self, tag: Token, first: Word, path: str) -> None:
+    def duplicate_list(self, tag: Word, first: Word, path: str) -> None:
         from rtglint.model.finding import Related
 
         self.issues.append(Issue("RTG105", Finding(
-            token_span(tag), {"what": f"the {tag} list of this object"}, pointer=path,
+            tag.span, {"what": f"the {tag.text} list of this object"}, pointer=path,
             related=(Related(first.span, f"first {first.text} list"),))))
 
     def pieces(self, tree: Tree) -> list[RowPiece]:

@@ -45,9 +45,6 @@ def parser(dialect: Dialect) -> Lark:
     )
     _scan_rows_fast(lark)
     _root_lexer_without_rows(lark)
-    from rtglint.parse.blocks import read_objects_whole
-
-    read_objects_whole(lark)
     return lark
 
 

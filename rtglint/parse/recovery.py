@@ -24,7 +24,7 @@ from lark.lexer import TextSlice
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue, Related
 from rtglint.parse import messages
-from rtglint.parse.blocks import collecting
+from rtglint.parse.blocks import ObjectText, collecting, read_objects_whole
 from rtglint.parse.grammars import parser
 from rtglint.source import SourceText, Span
 
@@ -67,7 +67,7 @@ class ParseResult:
     issues: list[Issue] = field(default_factory=list)
     synthetic: set[int] = field(default_factory=set)  # id() of placeholder tokens
     placeholders: list[Token] = field(default_factory=list)  # keeps those ids from reuse
-    blocks: dict[int, Tree] = field(default_factory=dict)  # OBJECT_BLOCK subtrees by offset
+    blocks: dict[int, ObjectText] = field(default_factory=dict)  # objects read whole, by offset
     stopped: bool = False  # the issue limit was reached: later syntax issues are not reported
 
 
@@ -374,6 +374,7 @@ class _Recovery:
 def parse_text(source: SourceText, dialect: Dialect) -> ParseResult:
     """Parse ``source``; every syntax issue is in the result, never raised."""
     lark: Lark = parser(dialect)
+    read_objects_whole(lark)
     result = ParseResult()
     recovery = _Recovery(source, dialect, result)
     with collecting() as blocks:  # objects of the common shape are read whole (parse.blocks)
