@@ -6,8 +6,10 @@ batches here hand such a check the rows of many objects at once: the objects tha
 list of that kind, in order, an object with many rows alone (its own table, not copied) and
 runs of small ones joined into one table of at most :data:`BATCH_ROWS` rows. A check
 computes its mask over the batch and asks :meth:`Batch.locate` which object, and which row
-of it, each flagged batch row is. Joined tables are made once per document and kept in
-``Document.derived`` for every check that asks.
+of it, each flagged batch row is. The tables the builder decoded in one go are batches as
+they are; other joined tables are made once per document; both are kept in
+``Document.derived`` for every check that asks. Batches are in no particular order of
+objects; an object's rows of one kind are always in one batch.
 """
 
 from __future__ import annotations
@@ -100,9 +102,18 @@ def _batches(doc: Document, attribute: str) -> Sequence[Batch[RowTable] | Batch[
 
 
 def _make(doc: Document, attribute: str) -> Iterator[Batch[RowTable] | Batch[PolygonList]]:
+    # Small lists the builder decoded together are batches as they are (parse.small_lists).
+    joined: Sequence[tuple[RowTable | PolygonList, tuple[ObjectSection, ...], np.ndarray]] = (
+        doc.derived.get(f"joined:{attribute}", ()))  # type: ignore[assignment]
+    taken: set[int] = set()
+    for table, objects, starts in joined:
+        taken.update(obj.index for obj in objects)
+        yield Batch(table, objects, starts)  # type: ignore[arg-type]
     run: list[tuple[ObjectSection, RowTable | PolygonList]] = []
     run_rows = 0
     for obj in doc.objects:
+        if obj.index in taken:
+            continue
         table = _table(obj, attribute)
         if table is None or not len(table):
             continue

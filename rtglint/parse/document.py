@@ -210,7 +210,14 @@ class _Builder:
                 elif section.type == BLOCK:  # an object read whole (rtglint.parse.blocks)
                     self.object_text(self.result.blocks[section.start_pos or 0])
         self.small.decode()
+        objects = tuple(parts.build() for parts in self.objects)
+        derived: dict[str, object] = {
+            f"joined:{name}": tuple((whole, tuple(objects[p.owner] for p in lists), starts)
+                                    for whole, lists, starts in joined)
+            for name, joined in self.small.joined.items()
+        }
         return Document(
+            derived=derived,
             dialect=self.dialect,
             profile=self.profile,
             source=self.source,
@@ -220,7 +227,7 @@ class _Builder:
             selections=tuple(self.selections),
             material_lists=tuple(self.material_lists),
             hierarchy_lists=tuple(self.hierarchy_lists),
-            objects=tuple(parts.build() for parts in self.objects),
+            objects=objects,
             texture_tables=tuple(self.texture_tables),
             animation_lists=tuple(self.animation_lists),
             stream=tuple(self.stream),
@@ -380,7 +387,7 @@ class _Builder:
                     self.duplicate_list(tag, polygon[0], path)
                     continue
                 check = self.row_check(kind, tag.text)
-                polygon = (tag, self.small.polygons(pieces[0], counters_on, check) if gatherable(pieces)
+                polygon = (tag, self.small.polygons(pieces[0], counters_on, check, index) if gatherable(pieces)
                            else decode_polygons(pieces, counters_on=counters_on, check=check))
                 continue
             if kind in lists:
@@ -389,7 +396,8 @@ class _Builder:
             width = _ROW_WIDTH[kind]
             max_width = 4 if kind == "color_list" else width
             check = self.row_check(kind, tag.text)
-            table = (self.small.rows(pieces[0], width, max_width, counters_on, check) if gatherable(pieces)
+            table = (self.small.rows(kind.removesuffix("_list"), pieces[0], width, max_width, counters_on, check,
+                                     index) if gatherable(pieces)
                      else decode_rows(pieces, width, counters_on=counters_on, check=check, max_width=max_width))
             lists[kind] = (tag, listed.space, table)
         uses = None

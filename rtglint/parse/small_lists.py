@@ -5,7 +5,9 @@ path costs a Python loop per row; a file of 10^5 one-polygon objects has 2·10^5
 lists. So the builder hands every small, single-token list to :class:`SmallLists` and the
 lists of one kind (same width, same counter flag) are decoded in one bulk call over their
 rows joined end to end (each list's text ends at a line end, so no row runs into the
-next), then cut back into one table per list, each row keeping its own line. When the bulk
+next), then cut back into one table per list, each row keeping its own line. The joined
+tables are kept too (``Document.derived``): the per-row rules check them as they are
+(:mod:`rtglint.model.batches`). When the bulk
 decoder declines (some row needs a closer look), the lists are split in halves and each
 half tried again; a single list it declines is decoded on its own, row by row, where every
 bad row is reported at its token. The result is the table each list would have got alone
@@ -15,7 +17,7 @@ bad row is reported at its token. The result is the table each list would have g
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -40,11 +42,13 @@ class Pending:
 
     piece: RowPiece
     check: RowCheck
+    owner: int  # the index of its object
     table: Table | None = None
 
 
 @dataclass(slots=True)
 class _Kind:
+    name: str  # vertex, color, normal, texcoord, polygon
     width: int  # 0: POLYGON
     max_width: int
     counters_on: bool
@@ -61,19 +65,23 @@ class SmallLists:
 
     def __init__(self, dialect: Dialect) -> None:
         self.dialect = dialect
-        self.kinds: dict[tuple[int, int, bool], _Kind] = {}
+        self.kinds: dict[tuple[str, int, int, bool], _Kind] = {}
+        # per list kind: each table decoded in one go, its lists, and the first row of each
+        self.joined: dict[str, list[tuple[Table, list[Pending], np.ndarray]]] = {}
 
-    def rows(self, piece: RowPiece, width: int, max_width: int, counters_on: bool, check: RowCheck) -> Pending:
-        return self._add((width, max_width, counters_on), piece, check)
+    def rows(self, name: str, piece: RowPiece, width: int, max_width: int, counters_on: bool,
+             check: RowCheck, owner: int) -> Pending:
+        """A ``name`` list (vertex, color, normal, texcoord) of object ``owner``."""
+        return self._add((name, width, max_width, counters_on), piece, check, owner)
 
-    def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck) -> Pending:
-        return self._add((0, 0, counters_on), piece, check)
+    def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck, owner: int) -> Pending:
+        return self._add(("polygon", 0, 0, counters_on), piece, check, owner)
 
-    def _add(self, key: tuple[int, int, bool], piece: RowPiece, check: RowCheck) -> Pending:
+    def _add(self, key: tuple[str, int, int, bool], piece: RowPiece, check: RowCheck, owner: int) -> Pending:
         kind = self.kinds.get(key)
         if kind is None:
             kind = self.kinds[key] = _Kind(*key)
-        pending = Pending(piece, check)
+        pending = Pending(piece, check, owner)
         kind.lists.append(pending)
         return pending
 
@@ -105,10 +113,13 @@ class SmallLists:
         owner = np.searchsorted(first_line, joined_lines, side="right") - 1
         written = np.fromiter((p.piece.line for p in lists), dtype=np.int64, count=len(lists))
         lines = joined_lines + (written - first_line)[owner]
-        bounds = np.searchsorted(owner, np.arange(len(lists) + 1)).tolist()
-        cut: Callable[[Table, np.ndarray, int, int], Table] = _cut_rows if kind.width else _cut_polygons
+        starts = np.searchsorted(owner, np.arange(len(lists) + 1))
+        whole = replace(whole, lines=lines)
+        self.joined.setdefault(kind.name, []).append((whole, lists, starts))
+        bounds = starts.tolist()
+        cut: Callable[[Table, int, int], Table] = _cut_rows if kind.width else _cut_polygons
         for k, pending in enumerate(lists):
-            pending.table = cut(whole, lines, bounds[k], bounds[k + 1])
+            pending.table = cut(whole, bounds[k], bounds[k + 1])
 
     def _alone(self, kind: _Kind, pending: Pending) -> None:
         if kind.width:
@@ -120,10 +131,10 @@ class SmallLists:
                                             check=pending.check)
 
 
-def _cut_rows(whole: Table, lines: np.ndarray, a: int, b: int) -> RowTable:
+def _cut_rows(whole: Table, a: int, b: int) -> RowTable:
     assert isinstance(whole, RowTable)
     return RowTable(values=whole.values[a:b], widths=whole.widths[a:b], has_counter=whole.has_counter[a:b],
-                    counters=whole.counters[a:b], lines=lines[a:b], valid=whole.valid[a:b])
+                    counters=whole.counters[a:b], lines=whole.lines[a:b], valid=whole.valid[a:b])
 
 
 def _cut_group(group: IndexGroup, a: int, b: int) -> IndexGroup:
@@ -133,10 +144,10 @@ def _cut_group(group: IndexGroup, a: int, b: int) -> IndexGroup:
                       present=group.present[a:b])
 
 
-def _cut_polygons(whole: Table, lines: np.ndarray, a: int, b: int) -> PolygonList:
+def _cut_polygons(whole: Table, a: int, b: int) -> PolygonList:
     assert isinstance(whole, PolygonList)
     return PolygonList(
-        lines=lines[a:b], valid=whole.valid[a:b], has_counter=whole.has_counter[a:b],
+        lines=whole.lines[a:b], valid=whole.valid[a:b], has_counter=whole.has_counter[a:b],
         counters=whole.counters[a:b], num_verts=whole.num_verts[a:b], lead=whole.lead[a:b],
         v=_cut_group(whole.v, a, b), n=_cut_group(whole.n, a, b), t=_cut_group(whole.t, a, b),
         has_normal=whole.has_normal[a:b], normal=whole.normal[a:b], has_texture=whole.has_texture[a:b],

@@ -1,0 +1,133 @@
+"""Rules over batches of objects (``rtglint/model/batches.py``) report what they report
+object by object.
+
+Every input is linted twice: as rtglint lints it (small lists decoded together, per-row
+rules over joined batches) and with every object on its own (no list decoded with another,
+every object a batch of its own). The diagnostics must be the same, field by field. Inputs:
+files of many objects with a defect of every per-row rule spread over them, the examples,
+the corpus, and the fuzzing campaign's mutations.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from test_blocks import EXAMPLES
+from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
+
+from rtglint.dialect import Dialect
+from rtglint.engine import LintOptions, lint_bytes
+from rtglint.model import batches
+from rtglint.parse import document
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
+
+_GOOD = b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n"
+# one defect of each per-row rule, each in an object of its own
+_DEFECTS = (
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n4 v 0 1 1 2 n 0 1 1 2\n",  # RTG601
+    b"VERTEX\n0 0 0\n1 0 0\nNORMAL\n0 0 1\n0 0 1\nPOLYGON\n2 v 0 1 n 0 1\n",  # RTG602
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 2\n0 0 1\n0 0 0\nPOLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG603
+    b"VERTEX\n0 nan 0\n1 0 0\n0 1 inf\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG604
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\n5 5 5\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG605
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nCOLOR\n300 0 0\n0 -1 0\n0 0 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\n"
+    b"POLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG607
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n4 v 0 1 2 n 0 1 2\n",  # RTG208
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 7 n 0 -1 9\n",  # RTG301/302
+    b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2\n3 v 0 2 1\n",  # RTG404
+    b"VERTEX\n0 0 0 0\n1 1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG405
+    b"VERTEX\n0 0 0\n1 0 x\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n",  # RTG101
+)
+
+
+def many_objects(counters: bool, count: int = 240) -> bytes:
+    """``count`` objects, every 7th with a defect (in turn), the others clean."""
+    head = (b"HEADER_TITLE t\nHEADER_VERSION v1.0\nNUMBER_OF_OBJECTS %d\nOUTPUT_VERT_NORMS on\n"
+            b"SHOW_INDEX_COUNTERS %s\n" % (count, b"on" if counters else b"off"))
+    bodies = []
+    for k in range(count):
+        body = _DEFECTS[(k // 7) % len(_DEFECTS)] if k % 7 == 3 else _GOOD
+        if counters:
+            body = b"\n".join(b"%d %s" % (i, row) if row[:1].isdigit() or row[:1] == b"v" else row
+                              for i, row in _numbered(body.split(b"\n")))
+            if k % 11 == 5:  # RTG307: a counter out of sequence
+                body = body.replace(b"VERTEX\n0 0 0 0\n1 ", b"VERTEX\n0 0 0 0\n4 ", 1)
+            if k % 13 == 6:  # RTG405: a row without its counter
+                body = body.replace(b"NORMAL\n0 0 0 1\n", b"NORMAL\n0 0 1\n", 1)
+        bodies.append(b"OBJECT_START o%d v3 n3 p1\n%sOBJECT_END o%d\n" % (k, body, k))
+    return head + b"".join(bodies)
+
+
+def _numbered(rows: list[bytes]) -> list[tuple[int, bytes]]:
+    out, i = [], 0
+    for row in rows:
+        if row[:1].isalpha() and row[:1] != b"v":
+            i = 0
+            out.append((0, row))
+        else:
+            out.append((i, row))
+            i += 1
+    return out
+
+
+def _lint(data: bytes, dialect: Dialect | None) -> list[str]:
+    result = lint_bytes(data, "x.rtg", LintOptions(dialect=dialect))
+    return sorted(repr(d) for d in result.diagnostics)
+
+
+def assert_same_lint(data: bytes, dialect: Dialect | None = None) -> list[str]:
+    together = _lint(data, dialect)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(document, "gatherable", lambda pieces: False)
+        patch.setattr(batches, "ALONE_ROWS", 1)
+        alone = _lint(data, dialect)
+    assert together == alone
+    return together
+
+
+@pytest.mark.parametrize("counters", [False, True])
+def test_many_objects_with_defects(counters):
+    found = assert_same_lint(many_objects(counters), Dialect.RTG20)
+    codes = {d.split("code=")[1][1:7] for d in found}
+    assert {"RTG601", "RTG602", "RTG603", "RTG604", "RTG605", "RTG607", "RTG208", "RTG301",
+            "RTG302", "RTG404", "RTG101"} <= codes, codes
+    if counters:
+        assert {"RTG405", "RTG307"} <= codes, codes
+
+
+def test_the_joined_tables_are_the_batches():
+    """The fast path is taken: the builder's joined tables are what the rules check."""
+    from rtglint.parse.document import parse_document
+    from rtglint.reading import decode
+
+    source = decode(many_objects(False), "x.rtg").source
+    assert source is not None
+    doc = parse_document(source, Dialect.RTG20, None)
+    vertex = batches.row_batches(doc, "vertex")
+    assert len(vertex) < len(doc.objects) // 4  # the lists with bad rows are split off
+    assert sorted(o.index for b in vertex for o in b.objects) == [o.index for o in doc.objects]
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_examples(path):
+    assert_same_lint(path.read_bytes())
+
+
+@pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
+def test_real_corpus():
+    for path in sorted(CORPUS.glob("*.rtg")):
+        assert_same_lint(path.read_bytes())
+
+
+@pytest.mark.parametrize("index", range(len(SEEDS)))
+def test_generated_seeds(index):
+    assert_same_lint(SEEDS[index])
+
+
+@campaign(300)
+@given(data=mutated_documents(), dialect=DIALECTS)
+def test_mutated_documents(data, dialect):
+    assert_same_lint(data, dialect)
