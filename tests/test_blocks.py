@@ -60,11 +60,17 @@ def same_document(a: object, b: object, where: str = "document") -> None:
 
 
 def _outline(node: object) -> object:
-    """The tree around the objects: rule names, and tokens with their places."""
+    """The tree around the objects: rule names, tokens with their places, and "object" for
+    each run of objects."""
     if isinstance(node, Tree):
         if str(node.data) == "object_section":
             return "object"
-        return (str(node.data), [_outline(child) for child in node.children])
+        children: list[object] = []
+        for child in node.children:  # a run of objects is one token when read whole
+            shape = _outline(child)
+            if not (shape == "object" and children and children[-1] == "object"):
+                children.append(shape)
+        return (str(node.data), children)
     assert isinstance(node, Token)
     if node.type == BLOCK:
         return "object"
@@ -88,11 +94,11 @@ def _parse(data: bytes, dialect: Dialect | None, whole: bool) -> tuple[object, o
         recovery.collecting = saved  # type: ignore[assignment]
     if not whole:
         assert not result.blocks
-    return doc, [_outline(tree) for tree in result.trees], len(result.blocks)
+    return doc, [_outline(tree) for tree in result.trees], sum(len(run) for run in result.blocks.values())
 
 
 @contextlib.contextmanager
-def _token_by_token() -> Iterator[dict[int, ObjectText]]:
+def _token_by_token() -> Iterator[dict[int, list[ObjectText]]]:
     yield {}  # the lexer is not told to read objects whole
 
 
@@ -130,7 +136,7 @@ def test_examples(path):
 
 
 def test_the_examples_are_read_whole():
-    """The fast path is taken: every object of a clean example is one OBJECT_BLOCK."""
+    """The fast path is taken: every object of a clean example is read whole."""
     read = sum(assert_same_parse(p.read_bytes()) for p in EXAMPLES)
     objects = sum(p.read_bytes().count(b"OBJECT_START") for p in EXAMPLES)
     assert objects and read == objects

@@ -7,9 +7,10 @@ Most sections of most files are objects written line for line as the grammar say
 parser is about to read a section and the text holds an ``OBJECT_START`` line, the lexer
 first tries to read the whole object with patterns composed of the dialect's own terminals
 (``OBJECT_START``, ``NAME``, ``COUNTER``, ``USES_MATERIAL``, ``INT``, the list tags,
-``SPACE_WORD``, ``ROWS``, ``OBJECT_END``, ``_NL``; nothing about them is written twice).
-When every line of the object matches, it hands the parser one ``OBJECT_BLOCK`` token and
-keeps, beside it, what the builder takes from an object (:class:`ObjectText`: its words
+``SPACE_WORD``, ``ROWS``, ``OBJECT_END``, ``_NL``; nothing about them is written twice),
+and then the objects that follow it the same way. When every line of an object matches,
+it hands the parser one ``OBJECT_BLOCK`` token for the run of such objects and keeps,
+beside it, for each of them what the builder takes from an object (:class:`ObjectText`: its words
 with their places, and its lists' rows), so the builder makes the same object section
 from either (``tests/test_blocks.py`` compares the documents).
 An object that does not match in full is lexed token by token as before, so every syntax
@@ -69,15 +70,16 @@ class ObjectText:
     end_name: Word | None
 
 
-# The objects read whole in the parse under way, by the offset of their OBJECT_BLOCK token.
-_BLOCKS: ContextVar[dict[int, ObjectText] | None] = ContextVar("rtglint_object_blocks", default=None)
+# The objects read whole in the parse under way, by the offset of their OBJECT_BLOCK token:
+# one token stands for a run of objects, one after the other.
+_BLOCKS: ContextVar[dict[int, list[ObjectText]] | None] = ContextVar("rtglint_object_blocks", default=None)
 
 
 @contextmanager
-def collecting() -> Iterator[dict[int, ObjectText]]:
+def collecting() -> Iterator[dict[int, list[ObjectText]]]:
     """Read objects whole during the parse this encloses; yields them by offset. Outside
     it the lexer reads objects token by token."""
-    blocks: dict[int, ObjectText] = {}
+    blocks: dict[int, list[ObjectText]] = {}
     reset = _BLOCKS.set(blocks)
     try:
         yield blocks
@@ -200,16 +202,23 @@ def read_objects_whole(lark: Lark) -> None:
             if (blocks is None or parser_state is None or not whole.startswith("OBJECT_START", pos)
                     or BLOCK not in parser_state.parse_conf.states[parser_state.position]):
                 return regular(lex_state, parser_state)
-            read = reader.read(whole, pos, lex_state.text.end, counter.line, counter.line_start_pos)
-            if read is None:
+            limit: int = lex_state.text.end
+            run: list[ObjectText] = []
+            end, line, line_start = pos, counter.line, counter.line_start_pos
+            while whole.startswith("OBJECT_START", end):  # objects one after the other
+                read = reader.read(whole, end, limit, line, line_start)
+                if read is None:
+                    break
+                found, end, line, line_start = read
+                run.append(found)
+            if not run:
                 return regular(lex_state, parser_state)
-            found, end, line, line_start = read
             token = Token(BLOCK, "", pos, counter.line, counter.column)
             counter.line, counter.line_start_pos, counter.char_pos = line, line_start, end
             counter.column = end - line_start + 1
             token.end_line, token.end_column, token.end_pos = counter.line, counter.column, end
             lex_state.last_token = token
-            blocks[pos] = found
+            blocks[pos] = run
             return token
 
         basic.next_token = next_token

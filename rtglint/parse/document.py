@@ -208,7 +208,8 @@ class _Builder:
                     if handler is not None:
                         handler(section)
                 elif section.type == BLOCK:  # an object read whole (rtglint.parse.blocks)
-                    self.object_text(self.result.blocks[section.start_pos or 0])
+                    for text in self.result.blocks[section.start_pos or 0]:
+                        self.object_text(text)
         self.small.decode()
         objects = tuple(parts.build() for parts in self.objects)
         derived: dict[str, object] = {

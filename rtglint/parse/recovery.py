@@ -67,7 +67,7 @@ class ParseResult:
     issues: list[Issue] = field(default_factory=list)
     synthetic: set[int] = field(default_factory=set)  # id() of placeholder tokens
     placeholders: list[Token] = field(default_factory=list)  # keeps those ids from reuse
-    blocks: dict[int, ObjectText] = field(default_factory=dict)  # objects read whole, by offset
+    blocks: dict[int, list[ObjectText]] = field(default_factory=dict)  # runs of objects read whole
     stopped: bool = False  # the issue limit was reached: later syntax issues are not reported
 
 
