@@ -43,8 +43,10 @@ def same_document(a: object, b: object, where: str = "document") -> None:
         assert a.text == b.text  # type: ignore[attr-defined]
     elif dataclasses.is_dataclass(a):
         for f in dataclasses.fields(a):
-            if f.compare:
-                same_document(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+            if not f.compare:
+                continue
+            name = "rows" if f.name == "table" and hasattr(a, "rows") else f.name  # a list's rows, cut or not
+            same_document(getattr(a, name), getattr(b, name), f"{where}.{name}")
     elif isinstance(a, (tuple, list)):
         assert len(a) == len(b), f"{where}: {len(a)} != {len(b)}"  # type: ignore[arg-type]
         for k, (x, y) in enumerate(zip(a, b, strict=True)):  # type: ignore[call-overload]

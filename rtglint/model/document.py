@@ -7,7 +7,9 @@ section carries its structural ``pointer`` (``/objects/2``). Numeric rows live i
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.finding import Issue
@@ -174,18 +176,59 @@ class UsesMaterial:
 
 
 @dataclass(frozen=True, slots=True)
+class RowCut:
+    """Rows ``start:stop`` of a table decoded together with other lists' rows
+    (:mod:`rtglint.parse.small_lists`), cut out by ``cut`` only when a rule asks for this
+    list's own table: most rules check the joined table (:mod:`rtglint.model.batches`), so
+    10^5 small objects do not make 10^5 sets of array views."""
+
+    whole: RowTable | PolygonList
+    start: int
+    stop: int
+    cut: Callable[[Any, int, int], Any]
+
+
+def _resolved(section: RowList | PolygonSection) -> Any:
+    table = section.table
+    if isinstance(table, RowCut):
+        table = table.cut(table.whole, table.start, table.stop)
+        object.__setattr__(section, "table", table)  # cut once; the section is otherwise as built
+    return table
+
+
+@dataclass(frozen=True, slots=True)
 class RowList:
     """VERTEX / COLOR / NORMAL / TEXCOORD: the tag line and its rows."""
 
     tag: Word
     space: Word | None  # VERTEX local|world
-    rows: RowTable
+    table: RowTable | RowCut
+
+    @property
+    def rows(self) -> RowTable:
+        return _resolved(self)  # type: ignore[no-any-return]
+
+    @property
+    def count(self) -> int:
+        """The number of rows, without cutting them out."""
+        table = self.table
+        return table.stop - table.start if isinstance(table, RowCut) else len(table)
 
 
 @dataclass(frozen=True, slots=True)
 class PolygonSection:
     tag: Word
-    rows: PolygonList
+    table: PolygonList | RowCut
+
+    @property
+    def rows(self) -> PolygonList:
+        return _resolved(self)  # type: ignore[no-any-return]
+
+    @property
+    def count(self) -> int:
+        """The number of polygon rows, without cutting them out."""
+        table = self.table
+        return table.stop - table.start if isinstance(table, RowCut) else len(table)
 
 
 @dataclass(frozen=True, slots=True)

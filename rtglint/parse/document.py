@@ -32,6 +32,7 @@ from rtglint.model.document import (
     ObjectSection,
     PolygonSection,
     Real,
+    RowCut,
     RowList,
     SelectionLine,
     StreamLine,
@@ -86,12 +87,12 @@ class _ObjectParts:
         if found is None:
             return None
         tag, space, table = found
-        return RowList(tag, space, _table(table, RowTable))
+        return RowList(tag, space, _table(table, RowTable))  # type: ignore[arg-type]
 
     def build(self) -> ObjectSection:
         polygon = None
         if self.polygon is not None:
-            polygon = PolygonSection(self.polygon[0], _table(self.polygon[1], PolygonList))
+            polygon = PolygonSection(self.polygon[0], _table(self.polygon[1], PolygonList))  # type: ignore[arg-type]
         return ObjectSection(
             start=self.start, name=self.name, counters=self.counters, uses_material=self.uses_material,
             vertex=self.row_list("vertex_list"), color=self.row_list("color_list"),
@@ -100,9 +101,9 @@ class _ObjectParts:
         )
 
 
-def _table(table: object, kind: type[T]) -> T:
+def _table(table: object, kind: type[T]) -> T | RowCut:
     found = table.table if isinstance(table, Pending) else table
-    assert isinstance(found, kind)
+    assert isinstance(found, (kind, RowCut))
     return found
 
 

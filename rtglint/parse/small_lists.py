@@ -5,7 +5,8 @@ path costs a Python loop per row; a file of 10^5 one-polygon objects has 2·10^5
 lists. So the builder hands every small, single-token list to :class:`SmallLists` and the
 lists of one kind (same width, same counter flag) are decoded in one bulk call over their
 rows joined end to end (each list's text ends at a line end, so no row runs into the
-next), then cut back into one table per list, each row keeping its own line. The joined
+next), then cut back into one table per list (when a rule first asks for it: ``RowCut``), each
+row keeping its own line. The joined
 tables are kept too (``Document.derived``): the per-row rules check them as they are
 (:mod:`rtglint.model.batches`). When the bulk
 decoder declines (some row needs a closer look), the lists are split in halves and each
@@ -22,6 +23,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from rtglint.dialect import Dialect
+from rtglint.model.document import RowCut
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.parse.rows import (
     SMALL,
@@ -43,7 +45,7 @@ class Pending:
     piece: RowPiece
     check: RowCheck
     owner: int  # the index of its object
-    table: Table | None = None
+    table: Table | RowCut | None = None
 
 
 @dataclass(slots=True)
@@ -119,7 +121,7 @@ class SmallLists:
         bounds = starts.tolist()
         cut: Callable[[Table, int, int], Table] = _cut_rows if kind.width else _cut_polygons
         for k, pending in enumerate(lists):
-            pending.table = cut(whole, bounds[k], bounds[k + 1])
+            pending.table = RowCut(whole, bounds[k], bounds[k + 1], cut)
 
     def _alone(self, kind: _Kind, pending: Pending) -> None:
         if kind.width:

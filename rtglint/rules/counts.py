@@ -64,7 +64,7 @@ def _count_mismatch(doc: Document, letter: str, tag: str,
         if counter is None or counter.value is None:
             continue
         found = section(obj)
-        actual = 0 if found is None else len(found.rows)
+        actual = 0 if found is None else found.count
         if counter.value == actual:
             continue
         related = () if found is None else (Related(found.tag.span, f"{tag} list starts here"),)
@@ -342,12 +342,12 @@ def color_count_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     for obj in doc.objects:
         if obj.color is None:
             continue
-        actual = len(obj.color.rows)
+        actual = obj.color.count
         if ctx.maya:
             yield from _maya_color_count(doc, obj, actual)
             continue
         if obj.vertex is not None:
-            expected = len(obj.vertex.rows)
+            expected = obj.vertex.count
             related = (Related(obj.vertex.tag.span, "VERTEX list starts here"),)
         else:
             counter = obj.counter("v")

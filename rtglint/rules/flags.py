@@ -591,7 +591,7 @@ def texture_mode_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     if mode_line is not None and mode_line.value is not None:
         mode_related = (Related(mode_line.value.span, f"TEXTURE_MODE {mode_line.value.text} here"),)
     for obj in doc.objects:
-        if obj.polygon is None or len(obj.polygon.rows) == 0:
+        if obj.polygon is None or obj.polygon.count == 0:
             continue
         rows = obj.polygon.rows
         texture = rows.valid & rows.has_texture

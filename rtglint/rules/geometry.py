@@ -351,27 +351,46 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     An object with a polygon row that did not parse is left alone: that row may have used
     them.
     """
-    for obj in doc.objects:
-        if obj.vertex is None or obj.polygon is None or not len(obj.vertex.rows):
-            continue
-        polygons = obj.polygon.rows
-        if len(polygons) and not bool(polygons.valid.all()):
-            continue
-        vertices = obj.vertex.rows
-        total = len(vertices)
-        index = polygons.v.index
-        used = np.zeros(total, dtype=bool)
-        used[index[(index >= 0) & (index < total)]] = True
-        unused = np.flatnonzero(~used & vertices.valid)
-        if not unused.size:
-            continue
-        first = int(unused[0])
-        yield Finding(obj.vertex.tag.span,
-                      {"count": int(unused.size), "total": total, "object": _object_name(obj),
-                       "first": first},
-                      pointer=pointer("objects", obj.index, "vertices"),
-                      related=(Related(_row_values_span(doc, vertices, first),
-                                       f"VERTEX row {first}, the first unused one"),))
+    # Each object's VERTEX rows are at one place of one vertex batch: mark there what the
+    # object's polygons use, batch by batch, then report each object's unused rows.
+    vertex_batches = row_batches(doc, "vertex")
+    where: dict[int, tuple[int, int, int]] = {}  # object index -> (batch, first row, rows)
+    for b, batch in enumerate(vertex_batches):
+        for k, obj in enumerate(batch.objects):
+            where[obj.index] = (b, int(batch.starts[k]), int(batch.starts[k + 1] - batch.starts[k]))
+    used = [np.zeros(int(batch.starts[-1]), dtype=bool) for batch in vertex_batches]
+    checked: set[int] = {obj.index for obj in doc.objects
+                         if obj.vertex is not None and obj.polygon is not None and obj.index in where}
+    for polygon_batch in polygon_batches(doc):
+        polygons = polygon_batch.rows
+        objects = polygon_batch.objects
+        broken = np.bincount(polygon_batch.per_row(range(len(objects))), weights=~polygons.valid,
+                             minlength=len(objects))
+        for k in np.flatnonzero(broken).tolist():
+            checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
+        located = [where.get(obj.index, (-1, 0, 0)) for obj in objects]
+        owner_batch = polygon_batch.per_row([b for b, _, _ in located])
+        first = polygon_batch.per_row([f for _, f, _ in located])
+        size = polygon_batch.per_row([n for _, _, n in located])
+        group = polygons.v
+        entry_owner = group.rows_of_entries()
+        index = group.index
+        inside = (owner_batch[entry_owner] >= 0) & (index >= 0) & (index < size[entry_owner])
+        target_batch = owner_batch[entry_owner][inside]
+        target_row = (first[entry_owner] + index)[inside]
+        for b in np.unique(target_batch).tolist():
+            used[b][target_row[target_batch == b]] = True
+    for b, batch in enumerate(vertex_batches):
+        vertices = batch.rows
+        eligible = batch.per_row([obj.index in checked for obj in batch.objects]).astype(bool)
+        for obj, first_unused, at, rest in batch.first_per_object(~used[b] & vertices.valid & eligible):
+            assert obj.vertex is not None
+            yield Finding(obj.vertex.tag.span,
+                          {"count": rest + 1, "total": obj.vertex.count, "object": _object_name(obj),
+                           "first": first_unused},
+                          pointer=pointer("objects", obj.index, "vertices"),
+                          related=(Related(_row_values_span(doc, vertices, at),
+                                           f"VERTEX row {first_unused}, the first unused one"),))
 
 
 # --- RTG606 -------------------------------------------------------------------------------------

@@ -34,7 +34,7 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
         if group.index.size == 0:
             continue
         lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
-        sizes = batch.per_row([len(found.rows) if found is not None else -1 for found in lists])
+        sizes = batch.per_row([found.count if found is not None else -1 for found in lists])
         owners = group.rows_of_entries()
         limit = sizes[owners]
         index = group.index
@@ -46,7 +46,7 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
             k = entry - int(group.start[at])
             line = int(polygons.lines[at])
             yield Finding(doc.source.token_span(line, polygons.token_index(at, letter, k)),
-                          {"index": int(index[entry]), "rows": len(found.rows)},
+                          {"index": int(index[entry]), "rows": found.count},
                           pointer=pointer("objects", obj.index, "polygons", row, letter, k),
                           related=(Related(found.tag.span, f"{tag} list starts here"),))
 
@@ -175,16 +175,16 @@ def texture_index_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Find
         described = f"TEXTURE_TABLE has {len(table.entries)} entries"
         related = (Related(table.tag.span, "TEXTURE_TABLE starts here"),)
     known = np.array(sorted(keys), dtype=np.int64)
-    for obj in doc.objects:
-        if obj.polygon is None:
-            continue
-        polygons = obj.polygon.rows
+    for batch in polygon_batches(doc):
+        polygons = batch.rows
         used = polygons.valid & polygons.has_texture
-        bad = np.flatnonzero(used & ~np.isin(polygons.texture, known))
-        for row in bad.tolist():
-            line = int(polygons.lines[row])
-            yield Finding(doc.source.token_span(line, polygons.token_index(row, "T", 0)),
-                          {"index": int(polygons.texture[row]), "table": described},
+        if not used.any():
+            continue
+        bad = (used & ~np.isin(polygons.texture, known)).nonzero()[0]
+        for obj, row, at in batch.locate(bad):
+            line = int(polygons.lines[at])
+            yield Finding(doc.source.token_span(line, polygons.token_index(at, "T", 0)),
+                          {"index": int(polygons.texture[at]), "table": described},
                           pointer=pointer("objects", obj.index, "polygons", row), related=related)
 
 
