@@ -23,7 +23,7 @@ import numpy as np
 from rtglint.model.document import Document, ObjectSection
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 
-ALONE_ROWS = 4096  # an object with at least this many rows is a batch of its own
+ALONE_ROWS = 256  # an object with at least this many rows is a batch of its own (no copy)
 BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
 
 T = TypeVar("T", RowTable, PolygonList)
