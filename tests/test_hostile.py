@@ -8,9 +8,10 @@ CLI in-process with ``CliRunner`` and a monkeypatched ``open``/``expand``: the t
 root, and root reads a ``chmod 000`` file (and searches a ``chmod 000`` folder) all the same,
 so permissions cannot produce the error.
 
-Tests marked ``xfail(strict=True)`` are regressions found here for the owners of the parser,
-grammar and rules (listed in the issue report); they turn into failures (XPASS) once fixed,
-and then the marker goes.
+A regression found here is marked ``xfail(strict=True)`` until it is fixed (it then turns
+into a failure, XPASS, and the marker goes); none is open. The last one was 10^5 objects of
+one polygon each (~26 s, then ~4 s: objects read whole, small lists decoded together,
+rules over batches of objects; ``docs/performance.md``).
 """
 
 from __future__ import annotations
@@ -415,9 +416,6 @@ def objects(count: int) -> bytes:
     return with_objects(count) + body
 
 
-@pytest.mark.xfail(strict=True, reason="regression for the parser owner: 10^5 one-polygon "
-                   "objects take ~70 s (about 0.5 ms of Lark and numpy set-up per object)",
-                   raises=pytest.fail.Exception)
 def test_hundred_thousand_objects(tmp_path):
     run = lint_file(tmp_path, objects(100_000))
     assert (run.status, run.codes) == (0, set())

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.finding import Issue
@@ -188,25 +188,19 @@ class RowCut:
     cut: Callable[[Any, int, int], Any]
 
 
-def _resolved(section: RowList | PolygonSection) -> Any:
-    table = section.table
-    if isinstance(table, RowCut):
-        table = table.cut(table.whole, table.start, table.stop)
-        object.__setattr__(section, "table", table)  # cut once; the section is otherwise as built
-    return table
+class _ListRows:
+    """A list's ``rows`` (its own table, cut out on first use) and ``count``."""
 
-
-@dataclass(frozen=True, slots=True)
-class RowList:
-    """VERTEX / COLOR / NORMAL / TEXCOORD: the tag line and its rows."""
-
-    tag: Word
-    space: Word | None  # VERTEX local|world
-    table: RowTable | RowCut
+    __slots__ = ()
+    table: Any
 
     @property
-    def rows(self) -> RowTable:
-        return _resolved(self)  # type: ignore[no-any-return]
+    def rows(self) -> Any:
+        table = self.table
+        if isinstance(table, RowCut):
+            table = table.cut(table.whole, table.start, table.stop)
+            object.__setattr__(self, "table", table)  # cut once; the section is otherwise as built
+        return table
 
     @property
     def count(self) -> int:
@@ -216,19 +210,28 @@ class RowList:
 
 
 @dataclass(frozen=True, slots=True)
-class PolygonSection:
+class RowList(_ListRows):
+    """VERTEX / COLOR / NORMAL / TEXCOORD: the tag line and its rows (``rows``: a RowTable)."""
+
+    tag: Word
+    space: Word | None  # VERTEX local|world
+    table: RowTable | RowCut
+
+    if TYPE_CHECKING:
+        @property
+        def rows(self) -> RowTable: ...
+
+
+@dataclass(frozen=True, slots=True)
+class PolygonSection(_ListRows):
+    """POLYGON: the tag line and its rows (``rows``: a PolygonList)."""
+
     tag: Word
     table: PolygonList | RowCut
 
-    @property
-    def rows(self) -> PolygonList:
-        return _resolved(self)  # type: ignore[no-any-return]
-
-    @property
-    def count(self) -> int:
-        """The number of polygon rows, without cutting them out."""
-        table = self.table
-        return table.stop - table.start if isinstance(table, RowCut) else len(table)
+    if TYPE_CHECKING:
+        @property
+        def rows(self) -> PolygonList: ...
 
 
 @dataclass(frozen=True, slots=True)
