@@ -10,20 +10,15 @@ the corpus, and the fuzzing campaign's mutations.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
+from equivalence import GROUPS, check_group
 from hypothesis import given
-from test_blocks import EXAMPLES
-from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
+from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.dialect import Dialect
 from rtglint.engine import LintOptions, lint_bytes
 from rtglint.model import batches
 from rtglint.parse import document
-
-ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
 
 _GOOD = b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n"
 # one defect of each per-row rule, each in an object of its own
@@ -111,20 +106,9 @@ def test_the_joined_tables_are_the_batches():
     assert sorted(o.index for b in vertex for o in b.objects) == [o.index for o in doc.objects]
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_examples(path):
-    assert_same_lint(path.read_bytes())
-
-
-@pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
-def test_real_corpus():
-    for path in sorted(CORPUS.glob("*.rtg")):
-        assert_same_lint(path.read_bytes())
-
-
-@pytest.mark.parametrize("index", range(len(SEEDS)))
-def test_generated_seeds(index):
-    assert_same_lint(SEEDS[index])
+@pytest.mark.parametrize("group", GROUPS)
+def test_known_inputs(group):
+    check_group(group, assert_same_lint)
 
 
 @campaign(300)

@@ -11,24 +11,20 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import tomllib
 from collections.abc import Iterator
-from pathlib import Path
 
 import numpy as np
 import pytest
+from equivalence import CORPUS, EXAMPLES, GROUPS, check_group
 from hypothesis import given
 from lark import Token, Tree
-from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
+from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.parse import blocks, document, recovery
 from rtglint.parse.blocks import BLOCK, ObjectText
 from rtglint.reading import decode
 from rtglint.source import SourceText
-
-ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
 
 
 def same_document(a: object, b: object, where: str = "document") -> None:
@@ -112,29 +108,9 @@ def assert_same_parse(data: bytes, dialect: Dialect | None = None) -> int:
     return read_whole
 
 
-def _fixture_texts() -> Iterator[tuple[str, str]]:
-    for path in sorted((ROOT / "tests" / "fixtures" / "rules").glob("*.toml")):
-        cases = tomllib.loads(path.read_text(encoding="utf-8"))
-        for name, case in cases.items():
-            if isinstance(case, dict):
-                for key in ("source", "text", "input"):
-                    if isinstance(case.get(key), str):
-                        yield f"{path.stem}/{name}", case[key]
-            elif isinstance(case, list):
-                for k, item in enumerate(case):
-                    if isinstance(item, dict):
-                        for key in ("source", "text", "input"):
-                            if isinstance(item.get(key), str):
-                                yield f"{path.stem}/{name}/{k}", item[key]
-
-
-EXAMPLES = sorted(p for p in (ROOT / "examples").rglob("*") if p.suffix in (".rtg", ".anim"))
-FIXTURES = list(_fixture_texts())
-
-
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_examples(path):
-    assert_same_parse(path.read_bytes())
+@pytest.mark.parametrize("group", GROUPS)
+def test_known_inputs(group):
+    check_group(group, assert_same_parse)
 
 
 def test_the_examples_are_read_whole():
@@ -145,27 +121,10 @@ def test_the_examples_are_read_whole():
 
 
 @pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
-def test_real_corpus():
-    files = sorted(CORPUS.glob("*.rtg"))
-    assert files
-    for path in files:
+def test_the_real_corpus_is_read_whole():
+    for path in sorted(CORPUS.glob("*.rtg")):
         data = path.read_bytes()
         assert assert_same_parse(data) == data.count(b"OBJECT_START"), path.name
-
-
-def test_rule_fixtures():
-    assert FIXTURES
-    for name, text in FIXTURES:
-        for dialect in (None, Dialect.RTG18, Dialect.RTG20):
-            try:
-                assert_same_parse(text.encode("latin-1", "replace"), dialect)
-            except AssertionError as error:
-                raise AssertionError(f"{name} ({dialect})") from error
-
-
-@pytest.mark.parametrize("index", range(len(SEEDS)))
-def test_generated_seeds(index):
-    assert_same_parse(SEEDS[index])
 
 
 @campaign(400)

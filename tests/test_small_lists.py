@@ -9,21 +9,18 @@ must be equal field by field, every array with its dtype, shape and values.
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import pytest
+from equivalence import GROUPS, check_group
 from hypothesis import given
-from test_blocks import EXAMPLES, FIXTURES, same_document
-from test_fuzz_properties import DIALECTS, SEEDS, campaign, mutated_documents
+from test_blocks import same_document
+from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.model.document import Document
 from rtglint.model.finding import Issue
 from rtglint.parse import document
 from rtglint.reading import decode
-
-ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT.parent / "shared" / "corpus" / "maya"
 
 
 def _build(data: bytes, dialect: Dialect | None) -> Document | None:
@@ -58,29 +55,9 @@ def assert_same_document(data: bytes, dialect: Dialect | None = None) -> None:
     same_document(_sorted_issues(together), _sorted_issues(alone))
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_examples(path):
-    assert_same_document(path.read_bytes())
-
-
-@pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
-def test_real_corpus():
-    for path in sorted(CORPUS.glob("*.rtg")):
-        assert_same_document(path.read_bytes())
-
-
-def test_rule_fixtures():
-    for name, text in FIXTURES:
-        for dialect in (None, Dialect.RTG18, Dialect.RTG20):
-            try:
-                assert_same_document(text.encode("latin-1", "replace"), dialect)
-            except AssertionError as error:
-                raise AssertionError(f"{name} ({dialect})") from error
-
-
-@pytest.mark.parametrize("index", range(len(SEEDS)))
-def test_generated_seeds(index):
-    assert_same_document(SEEDS[index])
+@pytest.mark.parametrize("group", GROUPS)
+def test_known_inputs(group):
+    check_group(group, assert_same_document)
 
 
 @campaign(400)
