@@ -209,7 +209,7 @@ class _Builder:
                     if handler is not None:
                         handler(section)
                 elif section.type == BLOCK:  # an object read whole (rtglint.parse.blocks)
-                    for text in self.result.blocks[section.start_pos or 0]:
+                    for text in self.result.blocks.pop(section.start_pos or 0):  # done with it after
                         self.object_text(text)
         self.small.decode()
         objects = tuple(parts.build() for parts in self.objects)
