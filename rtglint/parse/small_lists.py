@@ -36,6 +36,7 @@ from rtglint.parse.rows import (
 )
 
 Table = RowTable | PolygonList
+_FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
 
 
 @dataclass(slots=True)
@@ -104,6 +105,10 @@ class SmallLists:
         else:
             whole = _decode_polygon_block(joined, kind.counters_on, self.dialect)
         if whole is None or len(whole) == 0:
+            if len(lists) <= _FEW:
+                for pending in lists:
+                    self._alone(kind, pending)
+                return
             half = len(lists) // 2
             self._decode(kind, lists[:half])
             self._decode(kind, lists[half:])
