@@ -12,7 +12,7 @@ from __future__ import annotations
 import difflib
 import re
 from collections.abc import Iterable
-from functools import cache
+from functools import cache, lru_cache
 
 from rtglint.dialect import Dialect
 
@@ -117,6 +117,7 @@ def foreign_dialect(word: str, dialect: Dialect) -> Dialect | None:
     return None
 
 
+@lru_cache(maxsize=1024)  # a file repeats its unknown tags
 def unknown_tag_suggestion(word: str, dialect: Dialect) -> str:
     candidates = sorted(_TAGS[dialect]) or sorted(_TAGS[Dialect.RTG20])
     match = difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)

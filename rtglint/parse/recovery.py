@@ -83,9 +83,13 @@ class _Recovery:
         self.data_quiet = -1  # data lines from here on follow an unknown tag: skipped quietly
 
     # -- reporting ------------------------------------------------------------------------
+    def silent(self, offset: int = -1) -> bool:
+        """Whether a problem at ``offset`` goes unreported (a skip cascade, or the limit)."""
+        return 0 <= offset < self.quiet_until or self.result.stopped
+
     def report(self, code: str, span: Span, message: str, related: tuple[Related, ...] = (),
                offset: int = -1, **args: object) -> None:
-        if 0 <= offset < self.quiet_until or self.result.stopped:
+        if self.silent(offset):
             return
         if len(self.result.issues) >= MAX_SYNTAX_ISSUES:
             # Say so once; recovery goes on quietly, so what follows is still checked.
@@ -259,8 +263,9 @@ class _Recovery:
                     return self._end_of_foreign_section(word, word_start)
                 return None
             if not messages.known_tag(word, self.dialect):
-                self.report("RTG104", span, f"unknown tag {word}", offset=word_start, tag=word,
-                            suggestion=messages.unknown_tag_suggestion(word, self.dialect))
+                if not self.silent(word_start):  # the suggestion costs more than the rest
+                    self.report("RTG104", span, f"unknown tag {word}", offset=word_start, tag=word,
+                                suggestion=messages.unknown_tag_suggestion(word, self.dialect))
                 # the data lines of an unknown tag are not reported one by one
                 self.data_quiet = self._line_bounds(word_start)[1] + 1
                 return None
