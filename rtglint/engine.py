@@ -26,7 +26,7 @@ from rtglint.companions import Consulted, ConsultedResources
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.dialect import Dialect, Profile, sniff_dialect, sniff_profile
 from rtglint.model.finding import Finding, Issue
-from rtglint.reading import decode
+from rtglint.reading import decode, load
 from rtglint.registry import Resources, Rule, RuleContext, Severity, checks_for, get
 from rtglint.resources import FolderResources
 from rtglint.rules.animation import check_stream_summaries, summarize_stream
@@ -194,7 +194,7 @@ def read_limited(path: str, limit: int) -> bytes | str | TooLarge:
         return TooLarge(info.st_size)
     try:
         with open(path, "rb") as handle:
-            return handle.read()
+            return load(handle, info.st_size)
     except FileNotFoundError:
         return "it vanished before it could be read"
     except OSError as error:

@@ -2,15 +2,25 @@
 
 RTG is line-oriented ASCII. The text is decoded as latin-1 so that every byte stays one
 character (columns stay byte columns, and nothing is lost); what is not ASCII is reported.
+
+A large file is read through a memory map (:func:`load`) and, when it is plain ASCII with one
+kind of line end, decoded *hollowed* (:func:`hollowed`): one pass over its bytes, 4 MiB at a
+time, checks them and finds its row lists, and the text the parser gets leaves out the
+inside of every big list (see :mod:`rtglint.source`). Neither a ``bytes`` copy of the file
+nor a ``str`` of it is ever made; what the pass has read is released again.
 """
 
 from __future__ import annotations
 
+import mmap
 import re
 from dataclasses import dataclass, field
+from typing import BinaryIO
+
+import numpy as np
 
 from rtglint.model.finding import Finding, Issue
-from rtglint.source import SourceText, Span
+from rtglint.source import CHECKPOINT, Buffer, Hollow, SourceText, Span, read_range, release
 
 # Control bytes that no RTG file contains. TAB, LF, CR and a DOS end-of-file mark (0x1A,
 # at the very end only) are text.
@@ -42,8 +52,34 @@ def _escaped(raw: bytes) -> str:
     return "".join(f"\\x{b:02x}" for b in raw)
 
 
-def decode(data: bytes, path: str) -> DecodedText:
-    """Decode ``data`` for parsing, reporting RTG002, RTG003 and RTG005 as issues."""
+MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped and may be hollowed
+HOLLOW_AT = 1 << 18  # a list's rows from 256 KiB on are left out of a hollowed text
+PASS_CHUNK = 1 << 22  # the reading pass looks at 4 MiB at a time
+_LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
+_NOT_BLANK = re.compile(rb"[^ \t]")
+_FIRST_NOT_BLANK = re.compile(rb"[^ \t\r\n]")
+
+
+def load(handle: BinaryIO, size: int) -> Buffer:
+    """The bytes of an open file: a read-only memory map from :data:`MAP_AT` bytes on (its
+    pages are the page cache's, and the decoders release them once read), else ``bytes``."""
+    if size >= MAP_AT:
+        try:
+            return mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_READ)
+        except (OSError, ValueError):
+            pass  # a file that cannot be mapped is read
+    return handle.read()
+
+
+def decode(data: Buffer, path: str, *, hollow_at: int | None = None) -> DecodedText:
+    """Decode ``data`` for parsing, reporting RTG002, RTG003 and RTG005 as issues. A memory
+    map (or ``hollow_at``, in tests) asks for a hollowed text where the file allows one."""
+    if isinstance(data, mmap.mmap) or hollow_at is not None:
+        decoded = hollowed(data, path, hollow_at or HOLLOW_AT)
+        if decoded is not None:
+            return decoded
+        data = data[:]  # anything unusual goes the ordinary way
+    assert isinstance(data, bytes)
     issues: list[Issue] = []
     if data.startswith(UTF16_BOMS):
         finding = Finding(Span.point(1, 1, 2), {"what": "a UTF-16 byte-order mark (RTG files are ASCII)"})
@@ -108,3 +144,106 @@ def _newline_issue(data: bytes, carriage_returns: int, bare_crs: int) -> Issue |
         description = "the file ends its lines with bare CR (old Mac OS); RTG readers split lines on LF"
         return Issue("RTG005", Finding(Span.point(1, 1, 1), {"description": description, "line": 1}))
     return None
+
+
+def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText | None:
+    """The hollowed text of ``data``, or None when the file is not plain ASCII ending in a
+    newline with LF or CRLF line ends only (or has no list worth leaving out): such a file
+    is decoded the ordinary way, which reports what is unusual about it."""
+    size = len(data)
+    if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
+        return None
+    tag_lines: list[np.ndarray] = []  # file offsets of lines that start with an upper-case letter
+    tag_numbers: list[np.ndarray] = []  # and their 1-based line numbers
+    checkpoints: list[np.ndarray] = []
+    line = 1  # number of the first line of the chunk
+    carriage_returns = crlf = 0
+    position = 0
+    while position < size:
+        end = data.find(b"\n", min(position + PASS_CHUNK, size) - 1) + 1
+        raw = read_range(data, position, end)
+        if raw.translate(None, _PLAIN):
+            return None  # control bytes or bytes outside ASCII: reported the ordinary way
+        if b"\r" in raw:
+            carriage_returns += raw.count(b"\r")
+            crlf += raw.count(b"\r\n")
+        array = np.frombuffer(raw, dtype=np.uint8)
+        starts = np.flatnonzero(array == 10)
+        starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
+        starts[0] = 0
+        checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
+        upper = _upper_first(raw, array, starts)
+        tag_lines.append(starts[upper] + position)
+        tag_numbers.append(np.flatnonzero(upper) + line)
+        line += starts.size
+        position = end
+    if carriage_returns and (carriage_returns != crlf or crlf != line - 1):
+        return None  # bare CR or mixed line ends: RTG005 the ordinary way
+    tags = np.concatenate(tag_lines).tolist()
+    numbers = np.concatenate(tag_numbers).tolist()
+    hollows = _hollows(data, tags, numbers, line, hollow_at)
+    if not hollows:
+        return None
+    pieces: list[str] = []
+    records: list[Hollow] = []
+    at = text_at = 0
+    for start, end, lines in hollows:
+        pieces.append(data[at:start].decode("latin-1"))
+        text_at += start - at
+        pieces.append("\x00" + "\n" * lines)
+        records.append(Hollow(text_at, text_at + lines + 1, start, end))
+        text_at += lines + 1
+        at = end
+    pieces.append(data[at:size].decode("latin-1"))
+    release(data, 0, size)
+    source = SourceText("".join(pieces), path, data=data, hollows=records,
+                        checkpoints=np.concatenate(checkpoints))
+    return DecodedText(source, [])
+
+
+def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """For each line start, whether the line's first byte after blanks is A-Z."""
+    at = starts.copy()
+    first = array[at]
+    blank = np.flatnonzero((first == 32) | (first == 9))
+    for _ in range(16):  # indentation is a few blanks; a longer run is searched below
+        if not blank.size:
+            break
+        at[blank] += 1
+        first[blank] = array[at[blank]]
+        blank = blank[(first[blank] == 32) | (first[blank] == 9)]
+    for k in blank.tolist():
+        found = _NOT_BLANK.search(raw, int(at[k]))
+        first[k] = raw[found.start()] if found else 10
+    return (first >= 65) & (first <= 90)
+
+
+def _hollows(data: Buffer, tags: list[int], numbers: list[int], lines_end: int,
+             hollow_at: int) -> list[tuple[int, int, int]]:
+    """(start, end, newlines) of the rows to leave out: from the second row of each list
+    (after the first OBJECT_START) up to the next line that starts with a tag."""
+    out: list[tuple[int, int, int]] = []
+    in_object = False
+    size = len(data)
+    for k, start in enumerate(tags):
+        line_end = data.find(b"\n", start) + 1
+        words = data[start:min(line_end, start + 256)].split()
+        word = words[0] if words else b""
+        if word == b"OBJECT_START":
+            in_object = True
+        if not in_object or word not in _LIST_TAGS:
+            continue
+        stop = tags[k + 1] if k + 1 < len(tags) else size
+        stop_line = numbers[k + 1] if k + 1 < len(tags) else lines_end
+        if stop - line_end < hollow_at:
+            continue
+        first_row = _FIRST_NOT_BLANK.search(data, line_end, stop)
+        if first_row is None:
+            continue
+        second = data.find(b"\n", first_row.start(), stop) + 1
+        if second <= 0 or stop - second < hollow_at:
+            continue
+        second_line = numbers[k] + data.count(b"\n", start, second) if isinstance(data, bytes) \
+            else numbers[k] + data[start:second].count(b"\n")
+        out.append((second, stop, stop_line - second_line))
+    return out

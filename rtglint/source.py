@@ -2,16 +2,33 @@
 
 Everything downstream points into a :class:`SourceText` with 1-based lines and columns.
 Line starts are indexed lazily: a clean file never pays for the index.
+
+A large file may come *hollowed* (:func:`rtglint.reading.decode`): ``text`` is then the file
+with the inside of each big row list replaced by one ``\\x00`` and as many newlines as the
+rows had, so the parser, which never looks inside a list, reads a few megabytes instead of
+the whole file, and every line keeps its number. The rows themselves are read from the
+file's bytes (``data``, usually a memory map) when a list is decoded, a chunk at a time, and
+:meth:`SourceText.line_text` reads every line from the bytes too.
 """
 
 from __future__ import annotations
 
 import bisect
+import mmap
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import numpy as np
 
 _TOKEN = re.compile(r"[^ \t\r\n]+")
 _NEAR = 256  # lines up to here are found by scanning, without building the line index
+CHECKPOINT = 64  # a hollowed file indexes the start of every 64th line
+_PAGE = mmap.PAGESIZE
+
+Buffer = bytes | mmap.mmap
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,26 +45,118 @@ class Span:
         return cls(line, column, line, column + max(width, 0))
 
 
+@dataclass(frozen=True, slots=True)
+class Hollow:
+    """Rows left out of a hollowed text: file bytes ``[file_start, file_end)`` stand at
+    ``[text_start, text_end)`` of the text (one ``\\x00`` and the rows' newlines)."""
+
+    text_start: int
+    text_end: int
+    file_start: int
+    file_end: int
+
+
+def release(data: Buffer, start: int, end: int) -> None:
+    """Let the kernel drop the pages of ``data[start:end]`` from this process (a memory
+    map's pages are read from the page cache again if touched): what has been decoded no
+    longer counts in the resident size."""
+    if isinstance(data, mmap.mmap) and hasattr(mmap, "MADV_DONTNEED") and end > start:
+        first = start - start % _PAGE
+        try:
+            data.madvise(mmap.MADV_DONTNEED, first, end - first)
+        except (OSError, ValueError):  # pragma: no cover - a platform without it
+            pass
+
+
+def read_range(data: Buffer, start: int, end: int) -> bytes:
+    """A copy of ``data[start:end]``, releasing the pages it came from."""
+    chunk = data[start:end]
+    release(data, start, end)
+    return chunk
+
+
 class SourceText:
     """The decoded text of a file (latin-1, so every byte maps to one character)."""
 
-    __slots__ = ("text", "path", "_starts")
+    __slots__ = ("text", "path", "_starts", "data", "hollows", "_checkpoints", "_claimed",
+                 "_hollow_starts", "_shift")
 
-    def __init__(self, text: str, path: str = "<string>") -> None:
+    def __init__(self, text: str, path: str = "<string>", *, data: Buffer | None = None,
+                 hollows: Sequence[Hollow] = (), checkpoints: np.ndarray | None = None) -> None:
         self.text = text
         self.path = path
-        self._starts: list[int] | None = None
+        self._starts: np.ndarray | None = None
+        self.data = data if hollows else None
+        self.hollows = tuple(hollows)
+        self._checkpoints = checkpoints
+        self._claimed: set[int] = set()
+        self._hollow_starts = [h.text_start for h in self.hollows]
+        shift = 0
+        self._shift = [0]  # file offset - text offset after each hollow
+        for hollow in self.hollows:
+            shift += (hollow.file_end - hollow.file_start) - (hollow.text_end - hollow.text_start)
+            self._shift.append(shift)
+
+    # -- hollowed text --------------------------------------------------------------------
+    def file_range(self, start: int, end: int) -> tuple[int, int] | None:
+        """The file offsets of text ``[start, end)`` when hollows lie inside it (each then
+        counts as read), else None. A hollow only partly inside is never mapped."""
+        if not self.hollows:
+            return None
+        first = bisect.bisect_left(self._hollow_starts, start)
+        last = bisect.bisect_left(self._hollow_starts, end)
+        if first == last:
+            return None
+        if self.hollows[last - 1].text_end > end or (
+                first > 0 and self.hollows[first - 1].text_end > start):
+            return None
+        self._claimed.update(range(first, last))
+        return start + self._shift[first], end + self._shift[last]
+
+    def fully_read(self) -> bool:
+        """Whether every hollow was decoded as the rows of a list."""
+        return len(self._claimed) == len(self.hollows)
+
+    def whole(self) -> SourceText:
+        """The same file, not hollowed (for a parse that needs the whole text)."""
+        if not self.hollows or self.data is None:
+            return self
+        import codecs
+
+        text, _ = codecs.latin_1_decode(self.data)
+        return SourceText(text, self.path)
+
+    def _file_line(self, line: int) -> str:
+        assert self._checkpoints is not None and self.data is not None
+        index = (line - 1) // CHECKPOINT
+        if not 0 <= index < len(self._checkpoints) or line < 1:
+            return ""
+        data = self.data
+        start = int(self._checkpoints[index])
+        for _ in range((line - 1) % CHECKPOINT):
+            start = data.find(b"\n", start) + 1
+            if start <= 0 or start >= len(data):
+                return ""
+        end = data.find(b"\n", start)
+        if end < 0:
+            end = len(data)
+        return data[start:end].decode("latin-1").rstrip("\r")
 
     # -- line index -----------------------------------------------------------------------
-    def _line_starts(self) -> list[int]:
+    def _line_starts(self) -> np.ndarray:
         if self._starts is None:
             import numpy as np  # only a file with findings in its rows needs the index
 
             data = np.frombuffer(self.text.encode("latin-1", "replace"), dtype=np.uint8)
-            starts = np.flatnonzero(data == 10) + 1
-            if starts.size and starts[-1] == len(self.text):
+            newlines = np.flatnonzero(data == 10)
+            del data
+            dtype = np.int32 if len(self.text) < 2**31 - 1 else np.int64
+            starts = np.empty(newlines.size + 1, dtype=dtype)
+            starts[0] = 0
+            starts[1:] = newlines + 1
+            if starts.size > 1 and starts[-1] == len(self.text):
                 starts = starts[:-1]  # a final newline does not open a line
-            self._starts = [0, *starts.tolist()]
+            self._starts = starts
         return self._starts
 
     def _near_line_start(self, line: int) -> int:
@@ -67,6 +176,8 @@ class SourceText:
 
     def line_text(self, line: int) -> str:
         """The text of 1-based ``line`` without its line end ('' outside the file)."""
+        if self.hollows:
+            return self._file_line(line)
         if self._starts is None and 1 <= line <= _NEAR:
             start = self._near_line_start(line)  # no index for a line near the top
             if start < 0:
@@ -75,7 +186,7 @@ class SourceText:
             starts = self._line_starts()
             if not 1 <= line <= len(starts):
                 return ""
-            start = starts[line - 1]
+            start = int(starts[line - 1])
         end = self.text.find("\n", start)
         if end < 0:
             end = len(self.text)
@@ -83,9 +194,11 @@ class SourceText:
 
     def position(self, offset: int) -> tuple[int, int]:
         """1-based (line, column) of a character offset."""
+        import numpy as np
+
         starts = self._line_starts()
-        index = bisect.bisect_right(starts, offset) - 1
-        return index + 1, offset - starts[index] + 1
+        index = int(np.searchsorted(starts, offset, side="right")) - 1
+        return index + 1, offset - int(starts[index]) + 1
 
     def last_line(self) -> int:
         return max(self.line_count, 1)

@@ -54,7 +54,12 @@ _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord
 def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None) -> Document:
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
     result = parse_text(source, dialect)
-    return _Builder(source, dialect, profile, result).build()
+    if source.hollows and result.issues:  # a hollowed text parses whole when anything is off
+        return parse_document(source.whole(), dialect, profile)
+    document = _Builder(source, dialect, profile, result).build()
+    if not source.fully_read():  # rows left out of the text that no list decoded
+        return parse_document(source.whole(), dialect, profile)
+    return document
 
 
 class _Builder:

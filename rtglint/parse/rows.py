@@ -21,7 +21,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList, RowTable
 from rtglint.parse import bulk, messages
-from rtglint.source import SourceText, Span
+from rtglint.source import Buffer, SourceText, Span, read_range
 
 INT32_MAX = 2**31 - 1
 _TAGS = frozenset(("v", "n", "t", "N", "T", "C", "RGB"))
@@ -35,23 +35,37 @@ _NUMBER_START = bulk.byte_table(b"0123456789.+-")
 class RowPiece:
     """Rows from ``line`` on: ``text[start:end]`` (``end`` -1: to the end of ``text``), or a
     skipped row (``bad``). ``text`` may be the whole file: nothing is copied until a chunk is
-    decoded."""
+    decoded. With ``data`` (a file's bytes, or one chunk of them) the rows are
+    ``data[start:end]`` instead, and ``text`` is unused."""
 
     text: str
     line: int
     bad: bool = False
     start: int = 0
     end: int = -1
+    data: Buffer | None = None
 
     @property
     def stop(self) -> int:
-        return len(self.text) if self.end < 0 else self.end
+        if self.end >= 0:
+            return self.end
+        return len(self.text) if self.data is None else len(self.data)
 
     @property
     def body(self) -> str:
+        if self.data is not None:
+            return self.raw().decode("latin-1")
         if self.start == 0 and self.end < 0:
             return self.text
         return self.text[self.start : self.stop]
+
+    def raw(self) -> bytes:
+        """The rows as bytes (latin-1: one byte per character)."""
+        if self.data is None:
+            return self.body.encode("latin-1")
+        if self.start == 0 and self.end < 0 and isinstance(self.data, bytes):
+            return self.data
+        return bytes(self.data[self.start : self.stop])
 
 
 CHUNK = 1 << 22  # decode big lists 4 MiB at a time: bounded temporaries, and a unit of work
@@ -62,10 +76,38 @@ def _small(piece: RowPiece) -> bool:
     return piece.stop - piece.start < SMALL
 
 
+def from_file(pieces: Sequence[RowPiece], source: SourceText) -> list[RowPiece]:
+    """The pieces, with those that stand for rows left out of a hollowed text
+    (:mod:`rtglint.source`) turned into ranges of the file's bytes."""
+    if not source.hollows:
+        return list(pieces)
+    out = []
+    for piece in pieces:
+        found = None if piece.bad or piece.data is not None or piece.text is not source.text \
+            else source.file_range(piece.start, piece.stop)
+        if found is None:
+            out.append(piece)
+        else:
+            out.append(RowPiece("", piece.line, False, found[0], found[1], source.data))
+    return out
+
+
 def chunks(pieces: Sequence[RowPiece], size: int | None = None) -> Iterator[RowPiece]:
-    """The pieces, with big ones cut at line ends into chunks of about ``size`` characters."""
+    """The pieces, with big ones cut at line ends into chunks of about ``size`` characters.
+    A chunk of a file's bytes is copied out (and its pages released) as it is reached."""
     size = size or CHUNK
     for piece in pieces:
+        if piece.data is not None and piece.end >= 0:  # a range of a file's bytes
+            data = piece.data
+            start, line, stop = piece.start, piece.line, piece.stop
+            while start < stop:
+                cut = data.find(b"\n", min(start + size, stop - 1), stop)
+                end = stop if cut < 0 else cut + 1
+                raw = read_range(data, start, end)
+                yield RowPiece("", line, False, 0, -1, raw)
+                line += raw.count(b"\n")
+                start = end
+            continue
         if piece.bad or piece.stop - piece.start <= size:
             yield piece
             continue
@@ -112,7 +154,7 @@ class RowCheck:
             yield line, None
 
 
-def _fromstring(text: str) -> np.ndarray | None:
+def _fromstring(text: str | bytes) -> np.ndarray | None:
     try:
         return np.fromstring(text, dtype=np.float64, sep=" ")
     except ValueError:
@@ -135,23 +177,109 @@ def decode_rows(
     """Rows of ``width`` values (up to ``max_width`` for COLOR), each with an optional
     leading counter."""
     max_width = max_width or width
-    tables = []
-    for piece in chunks(pieces):
-        fast = None if piece.bad or _small(piece) else _decode_block(piece, width, max_width, counters_on)
-        tables.append(fast if fast is not None else
-                      _decode_rows_slow([piece], width, max_width, counters_on, check))
-    if len(tables) == 1:
-        return tables[0]
-    if not tables:
+    dtype = _VALUE_DTYPE.get(check.list_tag, np.float64)
+    first: RowTable | None = None
+    columns: dict[str, _Column] = {}
+    for piece in chunks(from_file(pieces, check.source)):
+        fast = None if piece.bad or _small(piece) else _decode_block(piece, width, max_width, counters_on, dtype)
+        table = fast if fast is not None else _decode_rows_slow([piece], width, max_width, counters_on, check)
+        if first is None:
+            first = table
+            continue
+        if not columns:
+            columns = {name: _Column() for name in RowTable.__slots__}
+            _add_columns(columns, first)
+        _add_columns(columns, table)
+    if first is None:
         return RowTable.empty(max_width)
-    return RowTable(
-        values=np.concatenate([t.values for t in tables]),
-        widths=np.concatenate([t.widths for t in tables]),
-        has_counter=np.concatenate([t.has_counter for t in tables]),
-        counters=np.concatenate([t.counters for t in tables]),
-        lines=np.concatenate([t.lines for t in tables]),
-        valid=np.concatenate([t.valid for t in tables]),
-    )
+    if not columns:
+        return first
+    del first
+    return RowTable(**{name: column.result() for name, column in columns.items()})
+
+
+def _add_columns(columns: dict[str, _Column], table: object) -> None:
+    for name, column in columns.items():
+        column.add(getattr(table, name))
+
+
+# VERTEX and TEXCOORD values are kept as float32, what the format's readers store (no rule
+# computes with them; a value float32 cannot hold keeps its chunk float64). NORMAL and COLOR
+# rows stay float64: RTG603 and RTG607 compute with and print them.
+_VALUE_DTYPE: dict[str, type[np.floating]] = {"VERTEX": np.float32, "TEXCOORD": np.float32}
+
+
+def _constant(array: np.ndarray) -> np.ndarray:
+    """``array`` as a read-only broadcast of its one value when all its values are equal (no
+    memory per row), else itself."""
+    if array.ndim != 1 or array.size < 2:
+        return array
+    first = array[0]
+    if not bool((array == first).all()):
+        return array
+    return np.broadcast_to(np.array(first, dtype=array.dtype), array.shape)
+
+
+def _is_constant(array: np.ndarray) -> bool:
+    """Whether every row of ``array`` is the same one row (a broadcast)."""
+    return array.ndim >= 1 and array.shape[0] > 0 and array.strides[0] == 0
+
+
+class _Column:
+    """One column of a list's rows, put together chunk by chunk without a second copy: the
+    rows are written into one array that grows in place (``realloc``, which moves big
+    blocks by remapping pages instead of copying them), and a column whose every chunk is
+    one broadcast value stays a broadcast."""
+
+    def __init__(self) -> None:
+        self.array: np.ndarray | None = None
+        self.size = 0
+        self.constant: np.ndarray | None = None  # the one row while every part is constant
+
+    def add(self, part: np.ndarray) -> None:
+        rows = int(part.shape[0])
+        if not rows:
+            if self.array is None and self.constant is None and self.size == 0:
+                self.constant = np.zeros((1, *part.shape[1:]), dtype=part.dtype)
+            return
+        if self.array is None and _is_constant(part):
+            if self.size == 0:
+                self.constant = part[:1].copy()
+                self.size = rows
+                return
+            if (self.constant is not None and self.constant.dtype == part.dtype
+                    and self.constant.shape[1:] == part.shape[1:]
+                    and self.constant.tobytes() == part[:1].tobytes()):
+                self.size += rows
+                return
+        if self.array is None:
+            dtype = part.dtype if self.constant is None else np.result_type(self.constant, part)
+            self.array = np.empty((max(2 * (self.size + rows), 1), *part.shape[1:]), dtype=dtype)
+            if self.constant is not None and self.size:
+                self.array[: self.size] = self.constant
+            self.constant = None
+        elif np.result_type(self.array, part) != self.array.dtype:
+            self.array = self.array.astype(np.result_type(self.array, part))  # a float64 chunk
+        capacity = int(self.array.shape[0])
+        if self.size + rows > capacity:
+            self.array.resize((max(2 * capacity, self.size + rows), *self.array.shape[1:]), refcheck=False)
+        self.array[self.size : self.size + rows] = part
+        self.size += rows
+
+    def result(self) -> np.ndarray:
+        if self.array is None:
+            assert self.constant is not None
+            return np.broadcast_to(self.constant, (self.size, *self.constant.shape[1:]))
+        if self.array.shape[0] != self.size:
+            self.array.resize((self.size, *self.array.shape[1:]), refcheck=False)
+        array, self.array = self.array, None
+        return array
+
+
+def _line_numbers(first: int, rows: np.ndarray) -> np.ndarray:
+    """1-based line numbers, int32 where they fit."""
+    last = first + (int(rows[-1]) if rows.size else 0)
+    return (rows.astype(np.int32) + np.int32(first)) if last <= INT32_MAX else first + rows.astype(np.int64)
 
 
 def _decode_rows_slow(
@@ -213,11 +341,11 @@ def _has_counter(ntokens: int, width: int, max_width: int, counters_on: bool) ->
     return counters_on
 
 
-def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool) -> RowTable | None:
+def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool,
+                  dtype: type[np.floating] = np.float64) -> RowTable | None:
     """All rows of a block in one go, or None when any row needs a closer look."""
-    text = piece.body
-    raw = text.encode("latin-1")
-    if raw.translate(None, bytes(_ALL_NUMERIC)):  # a byte that no numeric row holds
+    raw = piece.raw()
+    if raw.translate(None, _ALL_NUMERIC):  # a byte that no numeric row holds
         return None
     tokens = bulk.scan(raw)
     per_row = tokens.per_row
@@ -225,7 +353,8 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
         return RowTable.empty(max_width)
     if int(per_row.min()) < width or int(per_row.max()) > max_width + 1:
         return None
-    numbers = _fromstring(text)
+    numbers = _fromstring(raw)
+    del raw
     if numbers is None or numbers.size != tokens.count:
         return None
     has_counter = per_row > max_width
@@ -236,19 +365,30 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
     if fractional[counter_tokens].any() or (np.abs(numbers[counter_tokens]) > INT32_MAX).any():
         return None  # the row-by-row path reports it
     rows = per_row.size
-    position = np.arange(tokens.count) - tokens.first[tokens.row_of] - has_counter[tokens.row_of]
-    is_value = position >= 0
-    values = np.full((rows, max_width), np.nan)
-    values[tokens.row_of[is_value], position[is_value]] = numbers[is_value]
+    if dtype is not np.float64:
+        narrow = numbers.astype(dtype)
+        if (np.isinf(narrow) == np.isinf(numbers)).all():
+            numbers = narrow  # else a value too large for float32: this chunk stays float64
     counters = np.zeros(rows, dtype=np.int64)
     counters[has_counter] = numbers[counter_tokens].astype(np.int64)
+    if has_counter.any():
+        position = np.arange(tokens.count) - tokens.first[tokens.row_of] - has_counter[tokens.row_of]
+        is_value = position >= 0
+        values = np.full((rows, max_width), np.nan, dtype=numbers.dtype)
+        values[tokens.row_of[is_value], position[is_value]] = numbers[is_value]
+    elif int(per_row.min()) == max_width == int(per_row.max()):
+        values = numbers.reshape(rows, max_width)  # every row full: the numbers as they are
+    else:
+        position = np.arange(tokens.count) - tokens.first[tokens.row_of]
+        values = np.full((rows, max_width), np.nan, dtype=numbers.dtype)
+        values[tokens.row_of, position] = numbers
     return RowTable(
         values=values,
-        widths=(per_row - has_counter).astype(np.int8),
-        has_counter=has_counter,
-        counters=counters,
-        lines=piece.line + tokens.rows.astype(np.int64),
-        valid=np.ones(rows, dtype=bool),
+        widths=_constant((per_row - has_counter).astype(np.int8)),
+        has_counter=_constant(has_counter),
+        counters=_constant(counters),
+        lines=_line_numbers(piece.line, tokens.rows),
+        valid=np.broadcast_to(np.True_, (rows,)),
     )
 
 
@@ -355,32 +495,52 @@ def decode_polygons(
     check: RowCheck,
 ) -> PolygonList:
     """Rows of a POLYGON list: ``[index] [num_verts] v … [n …] [t …] [N x y z] [T k] [C r g b]``."""
-    parts = []
-    for piece in chunks(pieces):
+    first: PolygonList | None = None
+    merged: _PolygonMerge | None = None
+    for piece in chunks(from_file(pieces, check.source)):
         fast = None if piece.bad or _small(piece) else _decode_polygon_block(piece, counters_on, check.dialect)
-        parts.append(fast if fast is not None else _decode_polygons_slow([piece], counters_on, check))
-    if not parts:
+        part = fast if fast is not None else _decode_polygons_slow([piece], counters_on, check)
+        if first is None:
+            first = part
+            continue
+        if merged is None:
+            merged = _PolygonMerge()
+            merged.add(first)
+        merged.add(part)
+    if first is None:
         return _PolygonColumns().build()
-    return parts[0] if len(parts) == 1 else _concat_polygons(parts)
+    if merged is None:
+        return first
+    del first
+    return merged.result()
 
 
-def _concat_polygons(parts: Sequence[PolygonList]) -> PolygonList:
-    def group(letter: str) -> IndexGroup:
-        groups = [p.group(letter) for p in parts]
-        offsets = np.cumsum([0] + [int(g.index.shape[0]) for g in groups])
-        start = np.concatenate([g.start[:-1] + offsets[k] for k, g in enumerate(groups)] + [offsets[-1:]])
-        return IndexGroup(index=np.concatenate([g.index for g in groups]), start=start,
-                          present=np.concatenate([g.present for g in groups]))
+_PLAIN_COLUMNS = tuple(name for name in PolygonList.__slots__ if name not in ("v", "n", "t"))
 
-    def cat(name: str) -> np.ndarray:
-        return np.concatenate([getattr(p, name) for p in parts])
 
-    return PolygonList(
-        lines=cat("lines"), valid=cat("valid"), has_counter=cat("has_counter"), counters=cat("counters"),
-        num_verts=cat("num_verts"), lead=cat("lead"), v=group("v"), n=group("n"), t=group("t"),
-        has_normal=cat("has_normal"), normal=cat("normal"), has_texture=cat("has_texture"),
-        texture=cat("texture"), color_tag=cat("color_tag"), color=cat("color"), tail_order=cat("tail_order"),
-    )
+class _PolygonMerge:
+    """The chunks of one POLYGON list put together column by column (:class:`_Column`)."""
+
+    def __init__(self) -> None:
+        self.columns = {name: _Column() for name in _PLAIN_COLUMNS}
+        self.groups = {letter: (_Column(), _Column(), _Column()) for letter in "vnt"}
+        self.entries = dict.fromkeys("vnt", 0)
+
+    def add(self, part: PolygonList) -> None:
+        _add_columns(self.columns, part)
+        for letter, (index, start, present) in self.groups.items():
+            group = part.group(letter)
+            index.add(group.index)
+            start.add(group.start[:-1] + self.entries[letter])
+            present.add(group.present)
+            self.entries[letter] += int(group.index.shape[0])
+
+    def result(self) -> PolygonList:
+        groups = {}
+        for letter, (index, start, present) in self.groups.items():
+            start.add(np.array([self.entries[letter]], dtype=np.int64))
+            groups[letter] = IndexGroup(index=index.result(), start=start.result(), present=present.result())
+        return PolygonList(**{name: column.result() for name, column in self.columns.items()}, **groups)
 
 
 def _decode_polygons_slow(pieces: Sequence[RowPiece], counters_on: bool, check: RowCheck) -> PolygonList:
@@ -489,13 +649,15 @@ def _polygons_from_tokens(
         mask = group == kind
         start = np.zeros(rows + 1, dtype=np.int64)
         np.cumsum(counts[:, kind], out=start[1:])
-        return IndexGroup(index=values[mask].astype(np.int64), start=start, present=seen[:, kind] == 1)
+        return IndexGroup(index=values[mask].astype(np.int64), start=start,
+                          present=_constant(seen[:, kind] == 1))
 
     def per_row(kind: int, width: int) -> np.ndarray:
-        out = np.zeros((rows, width))
         mask = group == kind
-        if mask.any():
-            out[seen[:, kind] == 1] = values[mask].reshape(-1, width)
+        if not mask.any():
+            return np.broadcast_to(np.zeros((1, width)), (rows, width))
+        out = np.zeros((rows, width))
+        out[seen[:, kind] == 1] = values[mask].reshape(-1, width)
         return out
 
     lead = counts[:, _LEAD]
@@ -516,22 +678,22 @@ def _polygons_from_tokens(
     if both.any():
         tail_order[both] = _colour_before_texture(tokens, group, row_of, rows)[both]
     return PolygonList(
-        lines=piece.line + tokens.rows.astype(np.int64),
-        valid=np.ones(rows, dtype=bool),
-        has_counter=has_counter,
-        counters=counters,
-        num_verts=num_verts,
-        lead=lead,
+        lines=_line_numbers(piece.line, tokens.rows),
+        valid=np.broadcast_to(np.True_, (rows,)),
+        has_counter=_constant(has_counter),
+        counters=_constant(counters),
+        num_verts=_constant(num_verts),
+        lead=_constant(lead),
         v=csr(_V),
         n=csr(_N),
         t=csr(_T),
-        has_normal=seen[:, _NORMAL] == 1,
+        has_normal=_constant(seen[:, _NORMAL] == 1),
         normal=per_row(_NORMAL, 3),
-        has_texture=seen[:, _TEXTURE] == 1,
-        texture=texture,
-        color_tag=colour_tag,
+        has_texture=_constant(seen[:, _TEXTURE] == 1),
+        texture=_constant(texture),
+        color_tag=_constant(colour_tag),
         color=per_row(_COLOR, 3),
-        tail_order=tail_order,
+        tail_order=_constant(tail_order),
     )
 
 

@@ -1,0 +1,114 @@
+"""The big-file path: a memory-mapped, hollowed text and file-backed row decoding give the
+same findings as the ordinary path, for clean and broken files alike (thresholds lowered
+so that small inputs take it)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rtglint import engine, reading
+from rtglint.engine import LintOptions, lint_path
+from rtglint.parse import rows
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+import generate  # noqa: E402
+
+
+def _findings(path: Path) -> list[tuple[object, ...]]:
+    result = lint_path(str(path), LintOptions())
+    return [(d.code, d.span, d.message) for d in result.diagnostics]
+
+
+@pytest.fixture
+def small_thresholds(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(rows, "CHUNK", 4096)
+
+
+def _variants(base: str) -> dict[str, str]:
+    lines = base.split("\n")
+    polygon = lines.index("POLYGON")
+    vertex = next(i for i, line in enumerate(lines) if line.startswith("VERTEX"))
+    out = {"clean": base}
+    broken = list(lines)
+    broken[vertex + 40] = "  0.1 nan 0.3"
+    broken[vertex + 41] = "  1e39 0.0 0.0"  # finite in float64, not in float32
+    broken[polygon + 30] = "v 0 1 999999 2 n 0 1 2 3 t 0 1 2 3"
+    out["findings"] = "\n".join(broken)
+    syntax = list(lines)
+    syntax[vertex + 60] = "  0.1 0.2 zz"
+    out["bad_row"] = "\n".join(syntax)
+    tag = list(lines)
+    tag.insert(polygon + 50, "HIERARCHY_LIST H 1 top_level")
+    out["stray_tag"] = "\n".join(tag)
+    out["crlf"] = base.replace("\n", "\r\n")
+    out["no_final_newline"] = base.rstrip("\n")
+    return out
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
+def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                               name: str) -> None:
+    text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode("latin-1"))
+    expected = _findings(path)
+    if name in ("findings", "bad_row", "stray_tag"):
+        assert expected
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(rows, "CHUNK", 4096)
+    assert _findings(path) == expected
+
+
+def test_hollowed_text_keeps_lines_and_leaves_rows_out(tmp_path: Path, small_thresholds: None) -> None:
+    text = generate.maya(2000).replace("\r\n", "\n")
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode())
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    source = reading.decode(data, str(path)).source
+    assert source is not None and source.hollows
+    assert len(source.text) < len(text) // 4
+    assert source.line_count == text.count("\n")
+    lines = text.split("\n")
+    for number in (1, 40, 41, 2000, len(lines) - 1):
+        assert source.line_text(number) == lines[number - 1]
+
+
+def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    rtg18, binary = generate.rtg18(3000, "big.bin")
+    texts = {"pa.rtg": generate.pa20(3000), "big.rtg": rtg18}
+    (tmp_path / "big.bin").write_bytes(binary)
+    expected = {}
+    for name, text in texts.items():
+        (tmp_path / name).write_text(text)
+        expected[name] = _findings(tmp_path / name)
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(rows, "CHUNK", 8192)
+    for name in texts:
+        assert _findings(tmp_path / name) == expected[name]
+
+
+def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresholds: None) -> None:
+    from rtglint.dialect import Dialect, Profile
+    from rtglint.parse.document import parse_document
+
+    text = generate.maya(500)
+    source = reading.decode(text.encode(), "x.rtg", hollow_at=64).source
+    assert source is not None
+    doc = parse_document(source, Dialect.RTG20, Profile.MAYA)
+    obj = doc.objects[0]
+    assert obj.vertex is not None and obj.normal is not None
+    assert obj.vertex.rows.values.dtype == np.float32
+    assert obj.normal.rows.values.dtype == np.float64
+    assert engine  # the engine reads big files through reading.load
