@@ -50,17 +50,19 @@ def scan(raw: bytes) -> BlockTokens:
     if data.size == 0:
         empty = np.zeros(0, dtype=np.int64)
         return BlockTokens(data, empty, empty, empty, empty, empty, empty, empty)
-    space = data <= 32
-    word = ~space
-    head = np.empty_like(space)
-    head[0] = word[0]
-    np.logical_and(word[1:], space[:-1], out=head[1:])
-    tail = np.empty_like(space)
-    tail[-1] = word[-1]
-    np.logical_and(word[:-1], space[1:], out=tail[:-1])
-    starts = np.flatnonzero(head)
-    ends = np.flatnonzero(tail) + 1
-    line = np.cumsum(data == 10, dtype=np.int64)[starts]  # newlines before each token
+    word = data > 32
+    edge = np.empty_like(word)  # where a token starts or ends: word differs from the byte before
+    edge[0] = word[0]
+    np.not_equal(word[1:], word[:-1], out=edge[1:])
+    del word
+    edges = np.flatnonzero(edge)
+    del edge
+    starts = edges[0::2]  # tokens and gaps alternate, and the text starts outside a token
+    ends = edges[1::2]
+    if ends.size < starts.size:  # the text ends inside a token
+        ends = np.append(ends, data.size)
+    newlines = np.flatnonzero(data == 10)
+    line = np.searchsorted(newlines, starts)  # newlines before each token
     if line.size:
         boundary = np.empty(line.size, dtype=bool)
         boundary[0] = True

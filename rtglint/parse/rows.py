@@ -68,7 +68,7 @@ class RowPiece:
         return bytes(self.data[self.start : self.stop])
 
 
-CHUNK = 1 << 22  # decode big lists 4 MiB at a time: bounded temporaries, and a unit of work
+CHUNK = 1 << 20  # decode big lists 1 MiB at a time: bounded temporaries, and a unit of work
 SMALL = 1 << 10  # below this many characters the row-by-row path is faster than numpy's set-up
 
 
@@ -180,7 +180,11 @@ def decode_rows(
     dtype = _VALUE_DTYPE.get(check.list_tag, np.float64)
     first: RowTable | None = None
     columns: dict[str, _Column] = {}
-    for piece in chunks(from_file(pieces, check.source)):
+    pieces = from_file(pieces, check.source)
+    total = sum(p.stop - p.start for p in pieces)
+    done = 0
+    for piece in chunks(pieces):
+        done += piece.stop - piece.start
         fast = None if piece.bad or _small(piece) else _decode_block(piece, width, max_width, counters_on, dtype)
         table = fast if fast is not None else _decode_rows_slow([piece], width, max_width, counters_on, check)
         if first is None:
@@ -188,8 +192,8 @@ def decode_rows(
             continue
         if not columns:
             columns = {name: _Column() for name in RowTable.__slots__}
-            _add_columns(columns, first)
-        _add_columns(columns, table)
+            _add_columns(columns, first, total / done)
+        _add_columns(columns, table, total / done)
     if first is None:
         return RowTable.empty(max_width)
     if not columns:
@@ -198,9 +202,9 @@ def decode_rows(
     return RowTable(**{name: column.result() for name, column in columns.items()})
 
 
-def _add_columns(columns: dict[str, _Column], table: object) -> None:
+def _add_columns(columns: dict[str, _Column], table: object, scale: float) -> None:
     for name, column in columns.items():
-        column.add(getattr(table, name))
+        column.add(getattr(table, name), scale)
 
 
 # VERTEX and TEXCOORD values are kept as float32, what the format's readers store (no rule
@@ -227,16 +231,17 @@ def _is_constant(array: np.ndarray) -> bool:
 
 class _Column:
     """One column of a list's rows, put together chunk by chunk without a second copy: the
-    rows are written into one array that grows in place (``realloc``, which moves big
-    blocks by remapping pages instead of copying them), and a column whose every chunk is
-    one broadcast value stays a broadcast."""
+    rows are written into one array sized from the share of the list decoded so far
+    (``scale``: the list's bytes over the bytes decoded), grown in place if that was short
+    and trimmed at the end (``realloc``, which moves big blocks by remapping pages instead
+    of copying them); a column whose every chunk is one broadcast value stays a broadcast."""
 
     def __init__(self) -> None:
         self.array: np.ndarray | None = None
         self.size = 0
         self.constant: np.ndarray | None = None  # the one row while every part is constant
 
-    def add(self, part: np.ndarray) -> None:
+    def add(self, part: np.ndarray, scale: float = 1.0) -> None:
         rows = int(part.shape[0])
         if not rows:
             if self.array is None and self.constant is None and self.size == 0:
@@ -254,7 +259,8 @@ class _Column:
                 return
         if self.array is None:
             dtype = part.dtype if self.constant is None else np.result_type(self.constant, part)
-            self.array = np.empty((max(2 * (self.size + rows), 1), *part.shape[1:]), dtype=dtype)
+            capacity = int((self.size + rows) * max(scale, 1.0) * 1.02) + 64
+            self.array = np.empty((capacity, *part.shape[1:]), dtype=dtype)
             if self.constant is not None and self.size:
                 self.array[: self.size] = self.constant
             self.constant = None
@@ -262,7 +268,8 @@ class _Column:
             self.array = self.array.astype(np.result_type(self.array, part))  # a float64 chunk
         capacity = int(self.array.shape[0])
         if self.size + rows > capacity:
-            self.array.resize((max(2 * capacity, self.size + rows), *self.array.shape[1:]), refcheck=False)
+            grown = max(int(capacity * 1.25), int((self.size + rows) * max(scale, 1.0) * 1.02) + 64)
+            self.array.resize((grown, *self.array.shape[1:]), refcheck=False)
         self.array[self.size : self.size + rows] = part
         self.size += rows
 
@@ -369,8 +376,8 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
         narrow = numbers.astype(dtype)
         if (np.isinf(narrow) == np.isinf(numbers)).all():
             numbers = narrow  # else a value too large for float32: this chunk stays float64
-    counters = np.zeros(rows, dtype=np.int64)
-    counters[has_counter] = numbers[counter_tokens].astype(np.int64)
+    counters = np.zeros(rows, dtype=np.int32)  # |counter| <= INT32_MAX, checked above
+    counters[has_counter] = numbers[counter_tokens].astype(np.int32)
     if has_counter.any():
         position = np.arange(tokens.count) - tokens.first[tokens.row_of] - has_counter[tokens.row_of]
         is_value = position >= 0
@@ -497,7 +504,11 @@ def decode_polygons(
     """Rows of a POLYGON list: ``[index] [num_verts] v … [n …] [t …] [N x y z] [T k] [C r g b]``."""
     first: PolygonList | None = None
     merged: _PolygonMerge | None = None
-    for piece in chunks(from_file(pieces, check.source)):
+    pieces = from_file(pieces, check.source)
+    total = sum(p.stop - p.start for p in pieces)
+    done = 0
+    for piece in chunks(pieces):
+        done += piece.stop - piece.start
         fast = None if piece.bad or _small(piece) else _decode_polygon_block(piece, counters_on, check.dialect)
         part = fast if fast is not None else _decode_polygons_slow([piece], counters_on, check)
         if first is None:
@@ -505,14 +516,31 @@ def decode_polygons(
             continue
         if merged is None:
             merged = _PolygonMerge()
-            merged.add(first)
-        merged.add(part)
+            merged.add(first, total / done)
+        merged.add(part, total / done)
     if first is None:
         return _PolygonColumns().build()
     if merged is None:
         return first
     del first
     return merged.result()
+
+
+def _offsets(start: np.ndarray, last: int | None = None) -> np.ndarray:
+    """CSR offsets as int32 where the last one fits (and as one broadcast value where all
+    are equal: a group no polygon writes)."""
+    last = int(start[-1]) if last is None and start.size else (last or 0)
+    if last <= INT32_MAX and start.dtype != np.int32:
+        start = start.astype(np.int32)
+    return _constant(start)
+
+
+def _indices(values: np.ndarray) -> np.ndarray:
+    """Polygon indices (integers of at most 32 bits, checked) as int32, half the memory of
+    int64, unless their spread does not fit in int32 (the rules subtract the smallest)."""
+    if values.size and int(values.max()) - int(values.min()) > INT32_MAX:
+        return values.astype(np.int64)
+    return values if values.dtype == np.int32 else values.astype(np.int32)
 
 
 _PLAIN_COLUMNS = tuple(name for name in PolygonList.__slots__ if name not in ("v", "n", "t"))
@@ -526,20 +554,27 @@ class _PolygonMerge:
         self.groups = {letter: (_Column(), _Column(), _Column()) for letter in "vnt"}
         self.entries = dict.fromkeys("vnt", 0)
 
-    def add(self, part: PolygonList) -> None:
-        _add_columns(self.columns, part)
+    def add(self, part: PolygonList, scale: float) -> None:
+        _add_columns(self.columns, part, scale)
         for letter, (index, start, present) in self.groups.items():
             group = part.group(letter)
-            index.add(group.index)
-            start.add(group.start[:-1] + self.entries[letter])
-            present.add(group.present)
+            index.add(group.index, scale)
+            offsets = group.start[:-1]
+            if _is_constant(offsets):
+                offsets = np.broadcast_to(np.int64(int(offsets[0]) + self.entries[letter]), offsets.shape)
+            else:
+                offsets = offsets.astype(np.int64) + self.entries[letter]
+            start.add(_offsets(offsets, self.entries[letter] + int(group.index.shape[0])), scale)
+            present.add(group.present, scale)
             self.entries[letter] += int(group.index.shape[0])
 
     def result(self) -> PolygonList:
         groups = {}
         for letter, (index, start, present) in self.groups.items():
-            start.add(np.array([self.entries[letter]], dtype=np.int64))
-            groups[letter] = IndexGroup(index=index.result(), start=start.result(), present=present.result())
+            end = self.entries[letter]
+            start.add(np.array([end], dtype=np.int32 if end <= INT32_MAX else np.int64))
+            groups[letter] = IndexGroup(index=_indices(index.result()), start=start.result(),
+                                        present=present.result())
         return PolygonList(**{name: column.result() for name, column in self.columns.items()}, **groups)
 
 
@@ -649,7 +684,7 @@ def _polygons_from_tokens(
         mask = group == kind
         start = np.zeros(rows + 1, dtype=np.int64)
         np.cumsum(counts[:, kind], out=start[1:])
-        return IndexGroup(index=values[mask].astype(np.int64), start=start,
+        return IndexGroup(index=_indices(values[mask]), start=_offsets(start),
                           present=_constant(seen[:, kind] == 1))
 
     def per_row(kind: int, width: int) -> np.ndarray:
@@ -667,7 +702,7 @@ def _polygons_from_tokens(
         position = np.arange(tokens.count) - tokens.first[row_of]
         lead_values[row_of[lead_mask], position[lead_mask]] = values[lead_mask].astype(np.int64)
     has_counter = (lead == 2) | ((lead == 1) & counters_on)
-    counters = np.where(has_counter, lead_values[:, 0], 0)
+    counters = np.where(has_counter, lead_values[:, 0], 0).astype(np.int32)  # checked to fit
     num_verts = np.where(lead == 2, lead_values[:, 1],
                          np.where((lead == 1) & ~counters_on, lead_values[:, 0], NO_NUM_VERTS))
     texture = per_row(_TEXTURE, 1)[:, 0].astype(np.int64)
