@@ -190,9 +190,10 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     for start, end, lines in hollows:
         pieces.append(data[at:start].decode("latin-1"))
         text_at += start - at
-        pieces.append("\x00" + "\n" * lines)
-        records.append(Hollow(text_at, text_at + lines + 1, start, end))
-        text_at += lines + 1
+        stand_in = f"\x00{lines - 1}\n"
+        pieces.append(stand_in)
+        records.append(Hollow(text_at, text_at + len(stand_in), start, end, lines - 1))
+        text_at += len(stand_in)
         at = end
     pieces.append(data[at:size].decode("latin-1"))
     release(data, 0, size)

@@ -4,11 +4,12 @@ Everything downstream points into a :class:`SourceText` with 1-based lines and c
 Line starts are indexed lazily: a clean file never pays for the index.
 
 A large file may come *hollowed* (:func:`rtglint.reading.decode`): ``text`` is then the file
-with the inside of each big row list replaced by one ``\\x00`` and as many newlines as the
-rows had, so the parser, which never looks inside a list, reads a few megabytes instead of
-the whole file, and every line keeps its number. The rows themselves are read from the
-file's bytes (``data``, usually a memory map) when a list is decoded, a chunk at a time, and
-:meth:`SourceText.line_text` reads every line from the bytes too.
+with the inside of each big row list replaced by one line, ``\\x00`` and the number of the
+other lines it stands for (``\\x00123455``), so the parser, which never looks inside a list,
+reads a few kilobytes instead of the whole file. The lexer counts those lines
+(:mod:`rtglint.parse.grammars`), so every token keeps its line. The rows themselves are read
+from the file's bytes (``data``, usually a memory map) when a list is decoded, a chunk at a
+time, and :meth:`SourceText.line_text` reads every line from the bytes too.
 """
 
 from __future__ import annotations
@@ -16,8 +17,10 @@ from __future__ import annotations
 import bisect
 import mmap
 import re
-from collections.abc import Sequence
+import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cache
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -48,12 +51,13 @@ class Span:
 @dataclass(frozen=True, slots=True)
 class Hollow:
     """Rows left out of a hollowed text: file bytes ``[file_start, file_end)`` stand at
-    ``[text_start, text_end)`` of the text (one ``\\x00`` and the rows' newlines)."""
+    ``[text_start, text_end)`` of the text, one line that stands for ``hidden`` more."""
 
     text_start: int
     text_end: int
     file_start: int
     file_end: int
+    hidden: int
 
 
 def release(data: Buffer, start: int, end: int) -> None:
@@ -68,6 +72,26 @@ def release(data: Buffer, start: int, end: int) -> None:
             pass
 
 
+@cache
+def _malloc_trim() -> Callable[[int], int] | None:
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        import ctypes
+
+        return ctypes.CDLL("libc.so.6").malloc_trim  # type: ignore[no-any-return]
+    except (OSError, AttributeError):  # not glibc
+        return None
+
+
+def give_back() -> None:
+    """Return the heap's free memory to the system (glibc keeps what the temporaries of a
+    big decode freed, and it would count in the resident size for the rest of the run)."""
+    trim = _malloc_trim()
+    if trim is not None:
+        trim(0)
+
+
 def read_range(data: Buffer, start: int, end: int) -> bytes:
     """A copy of ``data[start:end]``, releasing the pages it came from."""
     chunk = data[start:end]
@@ -79,7 +103,7 @@ class SourceText:
     """The decoded text of a file (latin-1, so every byte maps to one character)."""
 
     __slots__ = ("text", "path", "_starts", "data", "hollows", "_checkpoints", "_claimed",
-                 "_hollow_starts", "_shift")
+                 "_hollow_starts", "_hollow_ends", "_shift", "_hidden")
 
     def __init__(self, text: str, path: str = "<string>", *, data: Buffer | None = None,
                  hollows: Sequence[Hollow] = (), checkpoints: np.ndarray | None = None) -> None:
@@ -91,11 +115,15 @@ class SourceText:
         self._checkpoints = checkpoints
         self._claimed: set[int] = set()
         self._hollow_starts = [h.text_start for h in self.hollows]
-        shift = 0
+        self._hollow_ends = [h.text_end for h in self.hollows]
+        shift = hidden = 0
         self._shift = [0]  # file offset - text offset after each hollow
+        self._hidden = [0]  # lines hidden before the end of each hollow
         for hollow in self.hollows:
             shift += (hollow.file_end - hollow.file_start) - (hollow.text_end - hollow.text_start)
+            hidden += hollow.hidden
             self._shift.append(shift)
+            self._hidden.append(hidden)
 
     # -- hollowed text --------------------------------------------------------------------
     def file_range(self, start: int, end: int) -> tuple[int, int] | None:
@@ -171,8 +199,10 @@ class SourceText:
     def line_count(self) -> int:
         if self._starts is None:  # one counting pass, no index
             count = self.text.count("\n")
-            return max(1, count if self.text.endswith("\n") else count + 1)
-        return len(self._line_starts())
+            count = count if self.text.endswith("\n") else count + 1
+        else:
+            count = len(self._line_starts())
+        return max(1, count + self._hidden[-1])
 
     def line_text(self, line: int) -> str:
         """The text of 1-based ``line`` without its line end ('' outside the file)."""
@@ -198,7 +228,8 @@ class SourceText:
 
         starts = self._line_starts()
         index = int(np.searchsorted(starts, offset, side="right")) - 1
-        return index + 1, offset - int(starts[index]) + 1
+        hidden = self._hidden[bisect.bisect_right(self._hollow_ends, offset)] if self.hollows else 0
+        return index + hidden + 1, offset - int(starts[index]) + 1
 
     def last_line(self) -> int:
         return max(self.line_count, 1)

@@ -81,6 +81,22 @@ def rows_text(token: Token, text: str) -> str:
     return str(token) or text[token.start_pos or 0 : token.end_pos or 0]
 
 
+def _hidden_lines(text: str, start: int, end: int) -> int:
+    """The lines that the rows left out of a hollowed text (:mod:`rtglint.source`) stand for
+    between ``start`` and ``end``: each is one line ``\\x00`` + count, a byte no text that
+    reaches the parser holds otherwise."""
+    hidden = 0
+    at = text.find("\x00", start, end)
+    while at >= 0:
+        newline = text.find("\n", at, end)
+        if newline < 0:
+            break
+        count = text[at + 1 : newline]
+        hidden += int(count) if count.isdigit() else 0
+        at = text.find("\x00", newline, end)
+    return hidden
+
+
 def _scan_rows_fast(lark: Lark) -> None:
     from lark import Token
 
@@ -106,7 +122,7 @@ def _scan_rows_fast(lark: Lark) -> None:
             if last_newline < 0:
                 return regular(lex_state, parser_state)
             token = Token("ROWS", "", pos, counter.line, counter.column)
-            counter.line += whole.count("\n", pos, end)
+            counter.line += whole.count("\n", pos, end) + _hidden_lines(whole, pos, end)
             counter.line_start_pos = last_newline + 1
             counter.char_pos = end
             counter.column = end - counter.line_start_pos + 1

@@ -21,7 +21,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList, RowTable
 from rtglint.parse import bulk, messages
-from rtglint.source import Buffer, SourceText, Span, read_range
+from rtglint.source import Buffer, SourceText, Span, give_back, read_range
 
 INT32_MAX = 2**31 - 1
 _TAGS = frozenset(("v", "n", "t", "N", "T", "C", "RGB"))
@@ -199,7 +199,9 @@ def decode_rows(
     if not columns:
         return first
     del first
-    return RowTable(**{name: column.result() for name, column in columns.items()})
+    table = RowTable(**{name: column.result() for name, column in columns.items()})
+    give_back()
+    return table
 
 
 def _add_columns(columns: dict[str, _Column], table: object, scale: float) -> None:
@@ -523,7 +525,19 @@ def decode_polygons(
     if merged is None:
         return first
     del first
-    return merged.result()
+    polygons = merged.result()
+    give_back()
+    return polygons
+
+
+def _shared(start: np.ndarray, groups: dict[str, IndexGroup]) -> np.ndarray:
+    """``start``, or an equal offsets array of another group (Maya writes as many ``n`` and
+    ``t`` indices as ``v`` ones: one array serves the three)."""
+    for other in groups.values():
+        if other.start.shape == start.shape and other.start.dtype == start.dtype \
+                and np.array_equal(other.start, start):
+            return other.start
+    return start
 
 
 def _offsets(start: np.ndarray, last: int | None = None) -> np.ndarray:
@@ -569,11 +583,11 @@ class _PolygonMerge:
             self.entries[letter] += int(group.index.shape[0])
 
     def result(self) -> PolygonList:
-        groups = {}
+        groups: dict[str, IndexGroup] = {}
         for letter, (index, start, present) in self.groups.items():
             end = self.entries[letter]
             start.add(np.array([end], dtype=np.int32 if end <= INT32_MAX else np.int64))
-            groups[letter] = IndexGroup(index=_indices(index.result()), start=start.result(),
+            groups[letter] = IndexGroup(index=_indices(index.result()), start=_shared(start.result(), groups),
                                         present=present.result())
         return PolygonList(**{name: column.result() for name, column in self.columns.items()}, **groups)
 
