@@ -112,3 +112,116 @@ def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresh
     assert obj.vertex.rows.values.dtype == np.float32
     assert obj.normal.rows.values.dtype == np.float64
     assert engine  # the engine reads big files through reading.load
+
+
+@pytest.fixture
+def two_processes(monkeypatch: pytest.MonkeyPatch, small_thresholds: None) -> None:
+    from rtglint.parse import split
+
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+
+
+def _lint_many_ways(path: Path, monkeypatch: pytest.MonkeyPatch) -> list[list[tuple[object, ...]]]:
+    from rtglint.parse import split
+
+    out = []
+    for at in (1 << 60, 4096):
+        monkeypatch.setattr(split, "SPLIT_AT", at)
+        out.append(_findings(path))
+    return out
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "crlf"])
+def test_two_processes_give_the_findings_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                small_thresholds: None, name: str) -> None:
+    from rtglint.parse import split
+
+    calls: list[int] = []
+    real = split.results
+
+    def counted(*args: object, **kwargs: object):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        return real(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(split, "results", counted)
+    text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode("latin-1"))
+    one, two = _lint_many_ways(path, monkeypatch)
+    assert calls, "the two-process path was not taken"
+    assert one == two
+
+
+def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                         small_thresholds: None) -> None:
+    rtg18, binary = generate.rtg18(3000, "big.bin")
+    (tmp_path / "big.bin").write_bytes(binary)
+    for name, text in {"pa.rtg": generate.pa20(3000), "big.rtg": rtg18}.items():
+        (tmp_path / name).write_text(text)
+        one, two = _lint_many_ways(tmp_path / name, monkeypatch)
+        assert one == two
+
+
+def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
+    import os
+
+    from rtglint.parse import split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
+    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    expected = _findings(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    parent = os.getpid()
+    real_child = split._child
+
+    def failing(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+        def broken(raw: bytes) -> None:
+            raise RuntimeError("a bug in the child")
+        real_child(data, chunks, broken, write_end)
+
+    monkeypatch.setattr(split, "_child", failing)
+    assert _findings(path) == expected
+
+    def dying(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+        assert os.getpid() != parent
+        os._exit(3)
+
+    monkeypatch.setattr(split, "_child", dying)
+    assert _findings(path) == expected
+
+
+def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
+    import os
+
+    from rtglint.parse import split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(generate.maya(2000).replace("\r\n", "\n").encode())
+    children: list[int] = []
+    real_fork = os.fork
+
+    def fork() -> int:
+        pid = real_fork()
+        if pid:
+            children.append(pid)
+        return pid
+
+    monkeypatch.setattr(os, "fork", fork)
+    real_receive = split._receive
+    seen = [0]
+
+    def interrupted(incoming):  # type: ignore[no-untyped-def]
+        seen[0] += 1
+        if seen[0] == 2:
+            raise KeyboardInterrupt
+        return real_receive(incoming)
+
+    monkeypatch.setattr(split, "_receive", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        _findings(path)
+    assert children
+    for pid in children:
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)  # already reaped

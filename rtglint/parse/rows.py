@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from contextlib import closing
+from dataclasses import dataclass, replace
+from typing import TypeVar
 
 import numpy as np
 
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList, RowTable
-from rtglint.parse import bulk, messages
+from rtglint.parse import bulk, messages, split
 from rtglint.source import Buffer, SourceText, Span, give_back, read_range
 
 INT32_MAX = 2**31 - 1
@@ -120,6 +122,44 @@ def chunks(pieces: Sequence[RowPiece], size: int | None = None) -> Iterator[RowP
             start = end
 
 
+_Decoded = TypeVar("_Decoded", RowTable, PolygonList)
+
+
+def _decoded(pieces: Sequence[RowPiece], fast: Callable[[RowPiece], _Decoded | None]
+             ) -> Iterator[tuple[RowPiece, _Decoded | None, int]]:
+    """Each chunk of the pieces with its bulk decoding (None: the chunk needs the row-by-row
+    path, or is a skipped row) and its size. A big enough list in a file's bytes is shared
+    with a second process (:mod:`rtglint.parse.split`)."""
+    for piece in pieces:
+        size = piece.stop - piece.start
+        if piece.data is not None and piece.end >= 0 and size >= split.SPLIT_AT and split.usable():
+            yield from _decoded_in_two(piece, fast)
+            continue
+        for chunk in chunks([piece]):
+            yield chunk, None if chunk.bad or _small(chunk) else fast(chunk), chunk.stop - chunk.start
+
+
+def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
+                    ) -> Iterator[tuple[RowPiece, _Decoded | None, int]]:
+    assert piece.data is not None
+    bounds = split.bounds(piece.data, piece.start, piece.stop, CHUNK)
+
+    def in_child(raw: bytes) -> RowTable | PolygonList | None:
+        return fast(RowPiece("", 0, False, 0, -1, raw))
+
+    line = piece.line
+    with closing(split.results(piece.data, bounds, in_child)) as results:
+        for (start, end), (raw, result, newlines) in zip(bounds, results, strict=True):
+            if result is None:
+                assert raw is not None
+                chunk = RowPiece("", line, False, 0, -1, raw)
+                yield chunk, None if _small(chunk) else fast(chunk), end - start
+            else:  # the child counted lines from the chunk's start
+                moved = replace(result, lines=_line_numbers(line, result.lines))
+                yield RowPiece("", line, False, 0, 0, b""), moved, end - start  # type: ignore[misc]
+            line += newlines
+
+
 IssueSink = Callable[[Issue], None]
 
 
@@ -183,10 +223,13 @@ def decode_rows(
     pieces = from_file(pieces, check.source)
     total = sum(p.stop - p.start for p in pieces)
     done = 0
-    for piece in chunks(pieces):
-        done += piece.stop - piece.start
-        fast = None if piece.bad or _small(piece) else _decode_block(piece, width, max_width, counters_on, dtype)
-        table = fast if fast is not None else _decode_rows_slow([piece], width, max_width, counters_on, check)
+
+    def fast(piece: RowPiece) -> RowTable | None:
+        return _decode_block(piece, width, max_width, counters_on, dtype)
+
+    for piece, decoded, size in _decoded(pieces, fast):
+        done += size
+        table = decoded if decoded is not None else _decode_rows_slow([piece], width, max_width, counters_on, check)
         if first is None:
             first = table
             continue
@@ -509,10 +552,13 @@ def decode_polygons(
     pieces = from_file(pieces, check.source)
     total = sum(p.stop - p.start for p in pieces)
     done = 0
-    for piece in chunks(pieces):
-        done += piece.stop - piece.start
-        fast = None if piece.bad or _small(piece) else _decode_polygon_block(piece, counters_on, check.dialect)
-        part = fast if fast is not None else _decode_polygons_slow([piece], counters_on, check)
+
+    def fast(piece: RowPiece) -> PolygonList | None:
+        return _decode_polygon_block(piece, counters_on, check.dialect)
+
+    for piece, decoded, size in _decoded(pieces, fast):
+        done += size
+        part = decoded if decoded is not None else _decode_polygons_slow([piece], counters_on, check)
         if first is None:
             first = part
             continue

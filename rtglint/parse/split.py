@@ -1,0 +1,163 @@
+"""Two processes decode one big list: the chunks of a list's rows in a file's bytes are
+shared out, even chunks to this process and odd ones to a child forked for the list, which
+reads the same memory map (nothing of the text is copied or sent) and sends back the
+chunk's arrays, raw, through a pipe. This process takes the results in chunk order, so the
+output is the same as one process's; a chunk the child could not decode in bulk (or any
+trouble in the child) is decoded here, row by row, where its problems are reported.
+
+Used only where it pays: a list of at least :data:`SPLIT_AT` bytes, ``os.fork`` available
+and this process running no other thread (forking a process with threads can leave a lock
+held for ever in the child). The child never outlives the list: it is killed and reaped on
+any error or Ctrl-C here, and it ends at once on Ctrl-C itself or when this process goes
+away (its next write fails).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import struct
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, BinaryIO
+
+import numpy as np
+
+from rtglint.model.rows import IndexGroup, PolygonList, RowTable
+from rtglint.source import Buffer, read_range
+
+SPLIT_AT = 1 << 25  # lists from 32 MiB on are decoded by two processes
+_TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
+_HEADER = struct.Struct("<qqq")  # newlines of the chunk, bytes of metadata, buffers (-1: no result)
+
+Decoded = RowTable | PolygonList
+
+
+def usable() -> bool:
+    return hasattr(os, "fork") and threading.active_count() == 1
+
+
+def bounds(data: Buffer, start: int, stop: int, size: int) -> list[tuple[int, int]]:
+    """The chunks of ``data[start:stop]``: about ``size`` bytes each, cut after a newline."""
+    out = []
+    while start < stop:
+        cut = data.find(b"\n", min(start + size, stop - 1), stop)
+        end = stop if cut < 0 else cut + 1
+        out.append((start, end))
+        start = end
+    return out
+
+
+# --- arrays through the pipe ----------------------------------------------------------------
+def _pack(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        if value.ndim and value.shape[0] and value.strides[0] == 0:
+            return ("constant", value[:1].copy(), value.shape)
+        return ("array", np.ascontiguousarray(value))
+    name = type(value).__name__
+    return ("object", name, {field: _pack(getattr(value, field)) for field in _TYPES[name].__slots__})
+
+
+def _unpack(packed: Any) -> Any:
+    kind = packed[0]
+    if kind == "constant":
+        return np.broadcast_to(packed[1], packed[2])
+    if kind == "array":
+        return packed[1]
+    return _TYPES[packed[1]](**{field: _unpack(value) for field, value in packed[2].items()})
+
+
+def _send(out: BinaryIO, newlines: int, result: Decoded | None) -> None:
+    if result is None:
+        out.write(_HEADER.pack(newlines, 0, -1))
+        return
+    buffers: list[pickle.PickleBuffer] = []
+    meta = pickle.dumps(_pack(result), protocol=5, buffer_callback=buffers.append)
+    views = [buffer.raw() for buffer in buffers]
+    out.write(_HEADER.pack(newlines, len(meta), len(views)))
+    out.write(struct.pack(f"<{len(views)}q", *(view.nbytes for view in views)))
+    out.write(meta)
+    for view in views:
+        out.write(view)
+
+
+def _read_exactly(incoming: BinaryIO, size: int) -> bytearray:
+    buffer = bytearray(size)
+    view = memoryview(buffer)
+    done = 0
+    while done < size:
+        count = incoming.readinto(view[done:])
+        if not count:
+            raise EOFError("the decoding child ended early")
+        done += count
+    return buffer
+
+
+def _receive(incoming: BinaryIO) -> tuple[int, Decoded | None]:
+    newlines, meta_size, count = _HEADER.unpack(_read_exactly(incoming, _HEADER.size))
+    if count < 0:
+        return newlines, None
+    sizes = struct.unpack(f"<{count}q", _read_exactly(incoming, 8 * count)) if count else ()
+    meta = _read_exactly(incoming, meta_size)
+    buffers = [_read_exactly(incoming, size) for size in sizes]
+    return newlines, _unpack(pickle.loads(meta, buffers=buffers))
+
+
+# --- the two processes ----------------------------------------------------------------------
+def _child(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Callable[[bytes], Decoded | None],
+           write_end: int) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends the child at once, quietly
+    with os.fdopen(write_end, "wb") as out:
+        for start, end in chunks[1::2]:
+            raw = read_range(data, start, end)
+            try:
+                result = decode(raw)
+            except Exception:  # the parent decodes the chunk itself (and reports the bug)
+                result = None
+            _send(out, raw.count(b"\n"), result)
+            del raw, result
+
+
+def results(data: Buffer, chunks: Sequence[tuple[int, int]],
+            decode: Callable[[bytes], Decoded | None]) -> Iterator[tuple[bytes | None, Decoded | None, int]]:
+    """For each chunk in order: (its bytes, None, newlines) for this process to decode, or
+    (None, the child's result with lines counted from the chunk's start, newlines). A chunk
+    the child did not decode comes as its bytes. Close the iterator when done (``with
+    contextlib.closing``): that reaps the child, or kills it if it is still running."""
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: decode, send, and never return into the caller
+        code = 0
+        try:
+            os.close(read_end)
+            _child(data, chunks, decode, write_end)
+        except BaseException:
+            code = 1
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    finished = False
+    try:
+        with os.fdopen(read_end, "rb") as incoming:
+            alive = True
+            for k, (start, end) in enumerate(chunks):
+                result = None
+                if k % 2 and alive:
+                    try:
+                        newlines, result = _receive(incoming)
+                    except (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeError):
+                        alive = False  # the child died: this process decodes the rest
+                if result is not None:
+                    yield None, result, newlines
+                    continue
+                raw = read_range(data, start, end)
+                yield raw, None, raw.count(b"\n")
+        finished = True
+    finally:
+        if not finished:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        os.waitpid(pid, 0)
