@@ -164,11 +164,11 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
         raw = read_range(data, position, end)
         if raw.translate(None, _PLAIN):
             return None  # control bytes or bytes outside ASCII: reported the ordinary way
-        if b"\r" in raw:
-            carriage_returns += raw.count(b"\r")
-            crlf += raw.count(b"\r\n")
         array = np.frombuffer(raw, dtype=np.uint8)
         starts = np.flatnonzero(array == 10)
+        if b"\r" in raw:
+            carriage_returns += raw.count(b"\r")
+            crlf += int(np.count_nonzero(array[starts[starts > 0] - 1] == 13))
         starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
         starts[0] = 0
         checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)

@@ -78,11 +78,17 @@ def scan(raw: bytes) -> BlockTokens:
 
 def token_flags(block: BlockTokens, table: np.ndarray) -> np.ndarray:
     """For each token, whether any of its bytes is marked in ``table`` (a 256-entry bool)."""
-    flags = np.zeros(block.count, dtype=bool)
-    if block.count:
-        positions = np.flatnonzero(table[block.data])
-        flags[np.searchsorted(block.starts, positions, side="right") - 1] = True
-    return flags
+    if not block.count:
+        return np.zeros(0, dtype=bool)
+    chars = np.flatnonzero(table)
+    if chars.size <= 4:  # a few compares run faster than a table look-up per byte
+        marked = block.data == chars[0]
+        for char in chars[1:]:
+            marked |= block.data == char
+    else:
+        marked = table[block.data]
+    # each token with the blanks after it, up to the next token: blanks are never marked
+    return np.logical_or.reduceat(marked, block.starts)
 
 
 def byte_table(chars: bytes) -> np.ndarray:

@@ -412,9 +412,9 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
     has_counter = per_row > max_width
     if max_width > width:  # COLOR: a row one longer than RGB is RGBA or counter + RGB
         has_counter |= (per_row > width) & (per_row <= max_width) & counters_on
-    fractional = bulk.token_flags(tokens, _FRACTION_BYTES)
     counter_tokens = tokens.first[has_counter]
-    if fractional[counter_tokens].any() or (np.abs(numbers[counter_tokens]) > INT32_MAX).any():
+    if counter_tokens.size and (bulk.token_flags(tokens, _FRACTION_BYTES)[counter_tokens].any()
+                                or (np.abs(numbers[counter_tokens]) > INT32_MAX).any()):
         return None  # the row-by-row path reports it
     rows = per_row.size
     if dtype is not np.float64:
