@@ -576,14 +576,15 @@ def decode_polygons(
     return polygons
 
 
-def _shared(start: np.ndarray, groups: dict[str, IndexGroup]) -> np.ndarray:
-    """``start``, or an equal offsets array of another group (Maya writes as many ``n`` and
-    ``t`` indices as ``v`` ones: one array serves the three)."""
+def _shared(array: np.ndarray, groups: dict[str, IndexGroup], field: str) -> np.ndarray:
+    """``array``, or the equal array of another group: Maya writes as many ``n`` and ``t``
+    indices as ``v`` ones (one offsets array serves the three), and ``t`` indices are often
+    the ``v`` ones (one index array serves both). The arrays are never written to."""
     for other in groups.values():
-        if other.start.shape == start.shape and other.start.dtype == start.dtype \
-                and np.array_equal(other.start, start):
-            return other.start
-    return start
+        mine = getattr(other, field)
+        if mine.shape == array.shape and mine.dtype == array.dtype and np.array_equal(mine, array):
+            return mine  # type: ignore[no-any-return]
+    return array
 
 
 def _offsets(start: np.ndarray, last: int | None = None) -> np.ndarray:
@@ -633,7 +634,8 @@ class _PolygonMerge:
         for letter, (index, start, present) in self.groups.items():
             end = self.entries[letter]
             start.add(np.array([end], dtype=np.int32 if end <= INT32_MAX else np.int64))
-            groups[letter] = IndexGroup(index=_indices(index.result()), start=_shared(start.result(), groups),
+            groups[letter] = IndexGroup(index=_shared(_indices(index.result()), groups, "index"),
+                                        start=_shared(start.result(), groups, "start"),
                                         present=present.result())
         return PolygonList(**{name: column.result() for name, column in self.columns.items()}, **groups)
 
