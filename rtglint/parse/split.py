@@ -27,7 +27,7 @@ import numpy as np
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.source import Buffer, read_range
 
-SPLIT_AT = 1 << 25  # lists from 32 MiB on are decoded by two processes
+SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
 _HEADER = struct.Struct("<qqq")  # newlines of the chunk, bytes of metadata, buffers (-1: no result)
 
