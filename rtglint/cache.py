@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING
 
 from rtglint.companions import Consulted, still_answered
 from rtglint.diagnostics import FileResult
+from rtglint.source import Buffer, read_range
 
 if TYPE_CHECKING:
     from rtglint.engine import Linted, LintOptions
@@ -75,12 +76,18 @@ _RESULT_CLASSES = frozenset({
 })
 
 
-def content_digest(data: bytes) -> bytes:
+def content_digest(data: Buffer) -> bytes:
     """The digest that says two files' bytes are the same: SHA-256, which CPUs of the last
     years compute in hardware (SHA extensions; OpenSSL uses them): 2.3 times faster than
     BLAKE2b on the project's machine, and the digest of every file is computed on every
-    run that uses the cache."""
-    return hashlib.sha256(data).digest()
+    run that uses the cache. A memory-mapped big file is hashed 4 MiB at a time, each
+    piece's pages released once hashed."""
+    if isinstance(data, bytes):
+        return hashlib.sha256(data).digest()
+    digest = hashlib.sha256()
+    for start in range(0, len(data), 1 << 22):
+        digest.update(read_range(data, start, min(len(data), start + (1 << 22))))
+    return digest.digest()
 
 
 # --- what decides a result ---------------------------------------------------------------
@@ -199,10 +206,10 @@ class ResultCache:
         if decoded is None:
             return None
         digest, consulted, result = decoded
-        from rtglint.engine import read_limited
+        from rtglint.engine import TooLarge, read_limited
 
         content = read_limited(path, limit)
-        if not isinstance(content, bytes):  # unreadable or too large now: lint it again
+        if isinstance(content, str | TooLarge):  # unreadable or too large now: lint it again
             return None
         if content_digest(content) != digest or result.path != path:
             return None

@@ -225,3 +225,19 @@ def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     for pid in children:
         with pytest.raises(ChildProcessError):
             os.waitpid(pid, os.WNOHANG)  # already reaped
+
+
+def test_a_memory_mapped_file_is_served_from_the_cache(tmp_path: Path, small_thresholds: None) -> None:
+    from rtglint.cache import ResultCache, content_digest
+    from rtglint.engine import lint_file
+
+    path = tmp_path / "big.rtg"
+    data = generate.maya(2000).replace("\r\n", "\n").encode()
+    path.write_bytes(data)
+    options = LintOptions()
+    linted = lint_file(str(path), options, keep=True)
+    assert linted.keepable
+    assert linted.digest == content_digest(data)
+    results = ResultCache(tmp_path / "cache")
+    results.put(str(path), options, linted)
+    assert results.get(str(path), options) == linted.result
