@@ -28,12 +28,13 @@ from rtglint.source import SourceText
 
 
 def same_document(a: object, b: object, where: str = "document") -> None:
-    """``a`` and ``b`` are equal: dataclasses field by field, arrays by dtype, shape and
+    """``a`` and ``b`` are equal: dataclasses field by field, arrays by kind of dtype (an
+    index may be int32 from the bulk decoder and int64 from the row-by-row one), shape and
     values (NaN equal to NaN)."""
     assert type(a) is type(b), f"{where}: {type(a).__name__} != {type(b).__name__}"
     if isinstance(a, np.ndarray):
         assert isinstance(b, np.ndarray)
-        assert a.dtype == b.dtype and a.shape == b.shape, f"{where}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
+        assert a.dtype.kind == b.dtype.kind and a.shape == b.shape, f"{where}: {a.dtype}{a.shape} != {b.dtype}{b.shape}"
         assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), f"{where}: {a} != {b}"
     elif isinstance(a, SourceText):
         assert a.text == b.text  # type: ignore[attr-defined]

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from rtglint.model.document import Word
-from rtglint.parse.grammars import ROWS_END, ROWS_START
+from rtglint.parse.grammars import ROWS_END, ROWS_START, hidden_lines
 from rtglint.parse.rows import RowPiece
 from rtglint.source import Span
 
@@ -160,7 +160,7 @@ class ObjectReader:
                     return None
                 stop = rows_end.end()
                 pieces = (RowPiece(text, line, False, pos, stop),)
-                line += text.count("\n", pos, stop)
+                line += text.count("\n", pos, stop) + hidden_lines(text, pos, stop)
                 line_start = text.rfind("\n", pos, stop) + 1
                 pos = stop
             lists.append(ListText(_LIST_KIND[tag.text], tag, space, pieces))

@@ -63,7 +63,12 @@ def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
     with collector_paused():  # nothing here is in a cycle
         result = parse_text(source, dialect)
-        return _Builder(source, dialect, profile, result).build()
+        if source.hollows and result.issues:  # a hollowed text parses whole when anything is off
+            return parse_document(source.whole(), dialect, profile)
+        document = _Builder(source, dialect, profile, result).build()
+    if not source.fully_read():  # rows left out of the text that no list decoded
+        return parse_document(source.whole(), dialect, profile)
+    return document
 
 
 @dataclass(frozen=True, slots=True)

@@ -59,8 +59,12 @@ class _Kind:
 
 
 def gatherable(pieces: Sequence[RowPiece]) -> bool:
-    """A list of one rows token, small enough that decoding it alone costs mostly set-up."""
-    return len(pieces) == 1 and not pieces[0].bad and pieces[0].stop - pieces[0].start < SMALL
+    """A list of one rows token, small enough that decoding it alone costs mostly set-up
+    (and not the stand-in of a big list left out of a hollowed text: ``\x00``)."""
+    if len(pieces) != 1:
+        return False
+    piece = pieces[0]
+    return not piece.bad and piece.stop - piece.start < SMALL and piece.text.find("\x00", piece.start, piece.stop) < 0
 
 
 class SmallLists:

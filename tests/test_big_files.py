@@ -1,0 +1,243 @@
+"""The big-file path: a memory-mapped, hollowed text and file-backed row decoding give the
+same findings as the ordinary path, for clean and broken files alike (thresholds lowered
+so that small inputs take it)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rtglint import engine, reading
+from rtglint.engine import LintOptions, lint_path
+from rtglint.parse import rows
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+import generate  # noqa: E402
+
+
+def _findings(path: Path) -> list[tuple[object, ...]]:
+    result = lint_path(str(path), LintOptions())
+    return [(d.code, d.span, d.message) for d in result.diagnostics]
+
+
+@pytest.fixture
+def small_thresholds(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(rows, "CHUNK", 4096)
+
+
+def _variants(base: str) -> dict[str, str]:
+    lines = base.split("\n")
+    polygon = lines.index("POLYGON")
+    vertex = next(i for i, line in enumerate(lines) if line.startswith("VERTEX"))
+    out = {"clean": base}
+    broken = list(lines)
+    broken[vertex + 40] = "  0.1 nan 0.3"
+    broken[vertex + 41] = "  1e39 0.0 0.0"  # finite in float64, not in float32
+    broken[polygon + 30] = "v 0 1 999999 2 n 0 1 2 3 t 0 1 2 3"
+    out["findings"] = "\n".join(broken)
+    syntax = list(lines)
+    syntax[vertex + 60] = "  0.1 0.2 zz"
+    out["bad_row"] = "\n".join(syntax)
+    tag = list(lines)
+    tag.insert(polygon + 50, "HIERARCHY_LIST H 1 top_level")
+    out["stray_tag"] = "\n".join(tag)
+    out["crlf"] = base.replace("\n", "\r\n")
+    out["no_final_newline"] = base.rstrip("\n")
+    return out
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
+def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                               name: str) -> None:
+    text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode("latin-1"))
+    expected = _findings(path)
+    if name in ("findings", "bad_row", "stray_tag"):
+        assert expected
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(rows, "CHUNK", 4096)
+    assert _findings(path) == expected
+
+
+def test_hollowed_text_keeps_lines_and_leaves_rows_out(tmp_path: Path, small_thresholds: None) -> None:
+    text = generate.maya(2000).replace("\r\n", "\n")
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode())
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    source = reading.decode(data, str(path)).source
+    assert source is not None and source.hollows
+    assert len(source.text) < len(text) // 4
+    assert source.line_count == text.count("\n")
+    lines = text.split("\n")
+    for number in (1, 40, 41, 2000, len(lines) - 1):
+        assert source.line_text(number) == lines[number - 1]
+
+
+def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    rtg18, binary = generate.rtg18(3000, "big.bin")
+    texts = {"pa.rtg": generate.pa20(3000), "big.rtg": rtg18}
+    (tmp_path / "big.bin").write_bytes(binary)
+    expected = {}
+    for name, text in texts.items():
+        (tmp_path / name).write_text(text)
+        expected[name] = _findings(tmp_path / name)
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(rows, "CHUNK", 8192)
+    for name in texts:
+        assert _findings(tmp_path / name) == expected[name]
+
+
+def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresholds: None) -> None:
+    from rtglint.dialect import Dialect, Profile
+    from rtglint.parse.document import parse_document
+
+    text = generate.maya(500)
+    source = reading.decode(text.encode(), "x.rtg", hollow_at=64).source
+    assert source is not None
+    doc = parse_document(source, Dialect.RTG20, Profile.MAYA)
+    obj = doc.objects[0]
+    assert obj.vertex is not None and obj.normal is not None
+    assert obj.vertex.rows.values.dtype == np.float32
+    assert obj.normal.rows.values.dtype == np.float64
+    assert engine  # the engine reads big files through reading.load
+
+
+@pytest.fixture
+def two_processes(monkeypatch: pytest.MonkeyPatch, small_thresholds: None) -> None:
+    from rtglint.parse import split
+
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+
+
+def _lint_many_ways(path: Path, monkeypatch: pytest.MonkeyPatch) -> list[list[tuple[object, ...]]]:
+    from rtglint.parse import split
+
+    out = []
+    for at in (1 << 60, 4096):
+        monkeypatch.setattr(split, "SPLIT_AT", at)
+        out.append(_findings(path))
+    return out
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "crlf"])
+def test_two_processes_give_the_findings_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                small_thresholds: None, name: str) -> None:
+    from rtglint.parse import split
+
+    calls: list[int] = []
+    real = split.results
+
+    def counted(*args: object, **kwargs: object):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        return real(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(split, "results", counted)
+    text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
+    path = tmp_path / "big.rtg"
+    path.write_bytes(text.encode("latin-1"))
+    one, two = _lint_many_ways(path, monkeypatch)
+    assert calls, "the two-process path was not taken"
+    assert one == two
+
+
+def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                         small_thresholds: None) -> None:
+    rtg18, binary = generate.rtg18(3000, "big.bin")
+    (tmp_path / "big.bin").write_bytes(binary)
+    for name, text in {"pa.rtg": generate.pa20(3000), "big.rtg": rtg18}.items():
+        (tmp_path / name).write_text(text)
+        one, two = _lint_many_ways(tmp_path / name, monkeypatch)
+        assert one == two
+
+
+def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
+    import os
+
+    from rtglint.parse import split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
+    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    expected = _findings(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    parent = os.getpid()
+    real_child = split._child
+
+    def failing(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+        def broken(raw: bytes) -> None:
+            raise RuntimeError("a bug in the child")
+        real_child(data, chunks, broken, write_end)
+
+    monkeypatch.setattr(split, "_child", failing)
+    assert _findings(path) == expected
+
+    def dying(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+        assert os.getpid() != parent
+        os._exit(3)
+
+    monkeypatch.setattr(split, "_child", dying)
+    assert _findings(path) == expected
+
+
+def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
+    import os
+
+    from rtglint.parse import split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(generate.maya(2000).replace("\r\n", "\n").encode())
+    children: list[int] = []
+    real_fork = os.fork
+
+    def fork() -> int:
+        pid = real_fork()
+        if pid:
+            children.append(pid)
+        return pid
+
+    monkeypatch.setattr(os, "fork", fork)
+    real_receive = split._receive
+    seen = [0]
+
+    def interrupted(incoming):  # type: ignore[no-untyped-def]
+        seen[0] += 1
+        if seen[0] == 2:
+            raise KeyboardInterrupt
+        return real_receive(incoming)
+
+    monkeypatch.setattr(split, "_receive", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        _findings(path)
+    assert children
+    for pid in children:
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)  # already reaped
+
+
+def test_a_memory_mapped_file_is_served_from_the_cache(tmp_path: Path, small_thresholds: None) -> None:
+    from rtglint.cache import ResultCache, content_digest
+    from rtglint.engine import lint_file
+
+    path = tmp_path / "big.rtg"
+    data = generate.maya(2000).replace("\r\n", "\n").encode()
+    path.write_bytes(data)
+    options = LintOptions()
+    linted = lint_file(str(path), options, keep=True)
+    assert linted.keepable
+    assert linted.digest == content_digest(data)
+    results = ResultCache(tmp_path / "cache")
+    results.put(str(path), options, linted)
+    assert results.get(str(path), options) == linted.result
