@@ -1,6 +1,6 @@
 """`python -m rtglint`."""
 
-from rtglint.cli import main
+from rtglint.cli import run
 
 if __name__ == "__main__":
-    main()
+    run()

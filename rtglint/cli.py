@@ -739,6 +739,35 @@ def route(argv: Sequence[str]) -> list[str]:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """The ``rtglint`` console script and ``python -m rtglint``."""
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``); exits with its status."""
     args = sys.argv[1:] if argv is None else list(argv)
     app(args=route(args), prog_name=PROG)
+
+
+def run() -> None:
+    """The ``rtglint`` console script and ``python -m rtglint``: :func:`main` in a process
+    that ends with it. Three settings only a whole process may choose (none changes the
+    output or the exit status), and so not made in :func:`main`, which a program may call
+    and then go on:
+
+    * ``OPENBLAS_NUM_THREADS=1`` unless the environment says otherwise: the BLAS of the
+      numpy wheels (OpenBLAS) starts a pool of threads when numpy is imported, which spin
+      on the other cores and are stopped again at exit. rtglint's only BLAS work is 4x4
+      matrix products, and a parallel run uses processes (``--jobs``; the workers inherit
+      the setting), so one thread is enough.
+    * A first collector generation of 100,000 objects instead of 700: importing numpy,
+      lark, typer and the rules allocates some 50,000 objects, and the default threshold
+      runs the cyclic collector about 80 times over them (mypy raises it for the same
+      reason). Linting creates few cycles; peak memory is the same.
+    * :func:`gc.freeze` at the end: the interpreter collects garbage again while it tears
+      the modules down at exit, walking every object numpy, lark and typer created;
+      frozen, they are left to the end of the process.
+    """
+    import gc
+
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    gc.set_threshold(100_000, *gc.get_threshold()[1:])
+    try:
+        main()
+    finally:
+        gc.freeze()

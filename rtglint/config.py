@@ -16,13 +16,10 @@ configuration file exists, so a run without one does not pay for them.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
-from importlib.resources import files
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rtglint.dialect import Dialect, Profile
@@ -101,9 +98,15 @@ def key_path(parts: Iterable[str | int]) -> str:
         if isinstance(part, int):
             out += f"[{part}]"
         else:
-            key = part if _BARE_KEY.fullmatch(part) else json.dumps(part)
+            key = part if _BARE_KEY.fullmatch(part) else _json_string(part)
             out += f".{key}" if out else key
     return out
+
+
+def _json_string(text: str) -> str:
+    import json
+
+    return json.dumps(text)
 
 
 def _did_you_mean(word: str, choices: Sequence[str]) -> str:
@@ -187,6 +190,10 @@ def _describe(error: ValidationError) -> tuple[list[str | int], str]:
 
 def config_schema() -> dict[str, Any]:
     """The configuration's JSON Schema, from an installed wheel or from the source tree."""
+    import json
+    from importlib.resources import files
+    from pathlib import Path
+
     installed = files("rtglint") / "schemas" / SCHEMA_NAME
     if installed.is_file():
         return json.loads(installed.read_text(encoding="utf-8"))
@@ -268,18 +275,36 @@ def config_from_table(table: dict[str, Any], file: str, prefix: Sequence[str] = 
     )
 
 
+# A pyproject.toml can hold a ``tool.rtglint`` table only if its text has one of these (a
+# necessary condition, checked without parsing: tomllib is not even imported for the many
+# pyproject files that name rtglint only as a dependency or a script). TOML writes the key
+# path as a header (``[tool.rtglint]``, ``[ "tool" . 'rtglint' ]``), a dotted key
+# (``tool.rtglint.select = …``), or ``tool`` alone as a header or a key of an inline table
+# (``[tool]`` then ``rtglint = …``; ``tool = {rtglint = …}``). A key may be quoted; a quoted
+# key with an escape sequence could spell either word in escapes, so it always counts.
+_TOOL = r"""(?:tool|"tool"|'tool'|"[^"\r\n]*\\[^"\r\n]*")"""
+_RTGLINT = r"""(?:rtglint|"rtglint"|'rtglint'|"[^"\r\n]*\\[^"\r\n]*")"""
+_RTGLINT_TABLE = re.compile(rf"{_TOOL}[ \t]*\.[ \t]*{_RTGLINT}|{_TOOL}[ \t]*[\]=]")
+
+
+def may_hold_rtglint_table(text: str) -> bool:
+    """False when the TOML ``text`` certainly has no ``tool.rtglint`` table."""
+    return "rtglint" in text and _RTGLINT_TABLE.search(text) is not None
+
+
 def read_config(file: str, *, named: bool = False) -> Config | None:
     """The configuration in ``file``; None for a pyproject.toml without ``[tool.rtglint]``
     (an empty configuration when the file was ``named`` by ``--config``)."""
     try:
-        text = Path(file).read_text(encoding="utf-8")
+        with open(file, encoding="utf-8") as handle:
+            text = handle.read()
     except FileNotFoundError:
         raise ConfigError(f"{file}: no such configuration file") from None
     except (OSError, UnicodeDecodeError) as error:
         reason = getattr(error, "strerror", None) or str(error)
         raise ConfigError(f"{file}: cannot read the configuration: {reason}") from None
     is_pyproject = os.path.basename(file) == PYPROJECT
-    if is_pyproject and "rtglint" not in text:  # cheap: most pyproject files are not ours
+    if is_pyproject and not may_hold_rtglint_table(text):  # most pyproject files are not ours
         return Config(file=file, folder=os.path.dirname(os.path.abspath(file))) if named else None
     import tomllib
 

@@ -8,11 +8,14 @@ severity and message the engine stamped on it from the registry. Reporters see o
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from rtglint.model.finding import Related
 from rtglint.registry import Severity
-from rtglint.rules.animation import StreamSummary
 from rtglint.source import Span
+
+if TYPE_CHECKING:
+    from rtglint.rules.animation import StreamSummary
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,7 +9,6 @@ run silently checking less than it was asked to.
 
 from __future__ import annotations
 
-import glob
 import os
 from collections.abc import Sequence
 
@@ -86,6 +85,8 @@ def expand_pattern(pattern: str) -> tuple[list[str], list[str]]:
     """The files a glob pattern matches (folders it matches are walked) and the folders that
     could not be read. A symlink loop under ``**`` matches one file under many names; only
     the shortest name is kept."""
+    import glob
+
     found: list[str] = []
     unreadable: list[str] = []
     for match in glob.glob(pattern, recursive=True):

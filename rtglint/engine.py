@@ -15,27 +15,25 @@ from __future__ import annotations
 
 import os
 import stat
-import traceback
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rtglint import __version__
-from rtglint.companions import Consulted, ConsultedResources
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.dialect import Dialect, Profile, sniff_dialect, sniff_profile
 from rtglint.model.finding import Finding, Issue
 from rtglint.reading import decode
 from rtglint.registry import Resources, Rule, RuleContext, Severity, checks_for, get
 from rtglint.resources import FolderResources
-from rtglint.rules.animation import check_stream_summaries, summarize_stream
 from rtglint.selection import Selection
 from rtglint.source import SourceText, Span
 
 if TYPE_CHECKING:
     from rtglint.baseline import Baseline
     from rtglint.cache import ResultCache
+    from rtglint.companions import Consulted
 
 DEFAULT_MAX_FILE_SIZE = 2 << 30  # 2 GiB
 STDIN_PATH = "-"
@@ -72,6 +70,8 @@ def _engine_diagnostic(code: str, span: Span, options: LintOptions, **args: obje
 
 
 def _internal_error(where: str, error: BaseException, options: LintOptions) -> Diagnostic:
+    import traceback
+
     detail = "".join(traceback.format_exception_only(type(error), error)).strip()
     if options.debug:
         detail = "".join(traceback.format_exception(type(error), error, error.__traceback__))
@@ -144,6 +144,8 @@ def lint_bytes(
                 diagnostics.append(_internal_error(f"rule {rule.code} ({rule.name})", error, options))
         result = _result(path, dialect, profile, diagnostics, options, _excerpts(source, diagnostics))
         if dialect is Dialect.ANIMRTG:
+            from rtglint.rules.animation import summarize_stream
+
             result = replace(result, stream=summarize_stream(document))
         return result
     except Exception as error:  # a bug anywhere else: RTG900, and the run goes on
@@ -272,6 +274,7 @@ def lint_file(path: str, options: LintOptions, *, keep: bool = False) -> Linted:
     if not keep:
         return Linted(lint_bytes(content, path, options, FolderResources(Path(path).parent)))
     from rtglint.cache import content_digest
+    from rtglint.companions import ConsultedResources
 
     resources = ConsultedResources(Path(path).parent)
     result = lint_bytes(content, path, options, resources)
@@ -297,6 +300,8 @@ def _check_stream_sets(
     summaries = {r.path: r.stream for r in results if r.stream is not None}
     if len(summaries) < 2:
         return results
+    from rtglint.rules.animation import check_stream_summaries
+
     found: dict[str, list[Finding]] = {}
     for path, finding in check_stream_summaries(summaries):
         found.setdefault(path, []).append(finding)

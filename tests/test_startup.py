@@ -1,0 +1,230 @@
+"""Start-up: a small run imports only what it needs, reads no configuration it does not need,
+and the process entry point keeps the exit status. Nothing here measures a time: each test
+runs the CLI in a fresh interpreter and looks at what it imported.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from rtglint.config import may_hold_rtglint_table, read_config
+
+REPO = Path(__file__).resolve().parents[1]
+PLANE = REPO / "examples" / "rtg20" / "plane_maya.rtg"
+
+# Imported by no small concise run, parsed or not (each is imported where it is used).
+NEVER = (
+    "rich",
+    "jsonschema",
+    "tomllib",
+    "json",
+    "glob",
+    "multiprocessing",
+    "concurrent.futures",
+    "xml",
+    "rtglint.batch",
+    "rtglint.cache",
+    "rtglint.companions",
+    "rtglint.baseline",
+    "rtglint.fingerprints",
+    "rtglint.limits",
+    "rtglint.rulebook",
+    "rtglint.reporters.full",
+    "rtglint.reporters.json_report",
+    "rtglint.reporters.jsonl",
+    "rtglint.reporters.sarif",
+    "rtglint.reporters.github",
+    "rtglint.reporters.gitlab",
+    "rtglint.reporters.junit",
+    "rtglint.reporters.statistics",
+    "rtglint.reporters.folding",
+)
+# Imported only to parse: an input that fails before the parser (no dialect) needs none.
+PARSER_ONLY = ("lark", "zipfile", "importlib.resources", "rtglint.parse")
+
+DRIVER = (
+    "import sys\n"
+    "before = set(sys.modules)\n"  # the interpreter's own start-up
+    "from rtglint.cli import main\n"
+    "try:\n"
+    "    main(sys.argv[1:])\n"
+    "except SystemExit as done:\n"
+    "    code = done.code\n"
+    "sys.stdout.flush()\n"
+    "loaded = sorted(name for name in sys.modules if name not in before)\n"
+    "sys.stderr.write('\\n' + repr({'code': code, 'modules': loaded}) + '\\n')\n"
+)
+
+
+def _check(cwd: Path, *args: str) -> tuple[int, str, set[str]]:
+    """``rtglint check ARGS`` run in a fresh interpreter in ``cwd``: the exit status, the
+    standard output, and the modules the run imported."""
+    done = subprocess.run(
+        [sys.executable, "-c", DRIVER, "check", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+    )
+    result = ast.literal_eval(done.stderr.strip().splitlines()[-1])
+    return result["code"], done.stdout, set(result["modules"])
+
+
+def _among(modules: set[str], names: tuple[str, ...]) -> list[str]:
+    return sorted(m for m in modules if any(m == n or m.startswith(n + ".") for n in names))
+
+
+def test_a_small_concise_run_imports_only_what_it_needs(tmp_path: Path) -> None:
+    (tmp_path / "plane.rtg").write_bytes(PLANE.read_bytes())
+    code, out, modules = _check(tmp_path, "--format", "concise", "plane.rtg")
+    assert code == 0, out
+    assert "rtglint.reporters.concise" in modules and "lark" in modules
+    assert _among(modules, NEVER) == []
+
+
+def test_the_default_cache_run_imports_the_cache_but_not_the_pool(tmp_path: Path) -> None:
+    """In a project (here: a .git folder) the cache is on by default: its module and the
+    companion-file recorder are imported, still no worker pool, no rich, no configuration."""
+    (tmp_path / ".git").mkdir()
+    (tmp_path / "plane.rtg").write_bytes(PLANE.read_bytes())
+    code, _, modules = _check(tmp_path, "--format", "concise", "plane.rtg")
+    assert code == 0
+    assert {"rtglint.cache", "rtglint.companions"} <= modules
+    lazy = ("rich", "jsonschema", "tomllib", "multiprocessing", "concurrent.futures", "rtglint.batch")
+    assert _among(modules, lazy) == []
+
+
+def test_an_input_the_parser_never_sees_imports_no_parser(tmp_path: Path) -> None:
+    (tmp_path / "notes.rtg").write_bytes(b"nothing marks a dialect here\n")
+    code, out, modules = _check(tmp_path, "--no-cache", "--format", "concise", "notes.rtg")
+    assert code == 1 and "RTG004" in out
+    assert _among(modules, NEVER + PARSER_ONLY) == []
+
+
+def test_a_missing_file_imports_no_parser(tmp_path: Path) -> None:
+    code, out, modules = _check(tmp_path, "--no-cache", "--format", "concise", "missing.rtg")
+    assert code == 2 and "RTG001" in out
+    assert _among(modules, NEVER + PARSER_ONLY) == []
+
+
+PYPROJECT_NAMING_RTGLINT = """\
+[project]
+name = "assets"
+dependencies = ["rtglint>=0.1"]
+
+[project.scripts]
+rtglint-assets = "assets.cli:main"
+
+[tool.ruff]
+line-length = 100
+"""
+
+
+def test_a_pyproject_that_only_names_rtglint_is_not_parsed(tmp_path: Path) -> None:
+    """A project that depends on rtglint names it in its pyproject.toml; without a
+    ``[tool.rtglint]`` table nothing is parsed, and tomllib is not imported."""
+    (tmp_path / "pyproject.toml").write_text(PYPROJECT_NAMING_RTGLINT, encoding="utf-8")
+    (tmp_path / "plane.rtg").write_bytes(PLANE.read_bytes())
+    code, _, modules = _check(tmp_path, "--no-cache", "--format", "concise", "plane.rtg")
+    assert code == 0
+    assert _among(modules, ("tomllib",)) == []
+
+
+def test_a_pyproject_with_a_tool_rtglint_table_is_still_read(tmp_path: Path) -> None:
+    (tmp_path / "pyproject.toml").write_text(
+        PYPROJECT_NAMING_RTGLINT + '\n[tool]\nrtglint = { select = ["RTG2"], fail-on = "info" }\n',
+        encoding="utf-8",
+    )
+    config = read_config(str(tmp_path / "pyproject.toml"))
+    assert config is not None and config.select == ("RTG2",) and config.fail_on == "info"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "[tool.rtglint]\n",
+        "[tool.rtglint.severity]\nRTG306 = 'error'\n",
+        "[ tool . rtglint ]\n",
+        "[ \"tool\" . 'rtglint' ]\n",
+        "[[tool.rtglint]]\n",
+        "tool.rtglint.select = []\n",
+        "tool . \"rtglint\" . select = []\n",
+        "[tool]\nrtglint = {}\n",
+        "[ 'tool' ]\n\"rtglint\".select = []\n",
+        "tool = { rtglint = { select = [] } }\n",
+        "[tool]\nrtglint = 1\n",
+        # escapes may spell either word: a quoted key with one always counts
+        "\"t\\u006fol\".rtglint.select = []\n",
+        "tool.\"rtg\\u006cint\".select = []  # rtglint\n",
+    ],
+)
+def test_every_way_toml_writes_a_tool_rtglint_table_is_read(text: str) -> None:
+    assert may_hold_rtglint_table(text)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "",
+        PYPROJECT_NAMING_RTGLINT,
+        '[project]\nname = "rtglint"\n\n[project.scripts]\nrtglint = "rtglint.cli:run"\n',
+        "[tool.ruff]\nextend-exclude = ['rtglint']\n",
+        "[project]\nname = \"assets\"\n# rtglint\n",
+    ],
+)
+def test_a_pyproject_without_a_tool_rtglint_table_is_recognised(text: str) -> None:
+    import tomllib
+
+    data = tomllib.loads(text)
+    assert "rtglint" not in data.get("tool", {})
+    assert not may_hold_rtglint_table(text)
+
+
+def test_the_project_pyproject_needs_no_parsing() -> None:
+    """rtglint's own pyproject.toml (the working folder of the start-up benchmark) names
+    rtglint everywhere and has no [tool.rtglint] table."""
+    assert not may_hold_rtglint_table((REPO / "pyproject.toml").read_text(encoding="utf-8"))
+
+
+# --- the process entry point -----------------------------------------------------------------
+
+ENTRY = (
+    "import atexit, gc, os, sys\n"
+    "from rtglint.cli import run\n"
+    "atexit.register(lambda: print(os.environ.get('OPENBLAS_NUM_THREADS'), gc.get_freeze_count() > 0))\n"
+    "sys.argv = ['rtglint', *sys.argv[1:]]\n"
+    "run()\n"
+)
+
+
+@pytest.mark.parametrize(("preset", "seen"), [(None, "1"), ("3", "3")])
+def test_the_entry_point_keeps_the_status_and_a_users_blas_threads(
+    tmp_path: Path, preset: str | None, seen: str
+) -> None:
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    env["PYTHONPATH"] = str(REPO)
+    done = subprocess.run(
+        [sys.executable, "-c", ENTRY, "check", "--no-cache", "missing.rtg"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120, env=env,
+    )
+    assert done.returncode == 2
+    assert done.stdout.splitlines()[-1] == f"{seen} True"
+    assert "RTG001" in done.stdout
+
+
+def test_the_console_script_is_the_entry_point() -> None:
+    import tomllib
+
+    project = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    assert project["scripts"]["rtglint"] == "rtglint.cli:run"
+    main = (REPO / "rtglint" / "__main__.py").read_text(encoding="utf-8")
+    assert "run()" in main
