@@ -45,14 +45,16 @@ class Sample:
 TIME = shutil.which("time") if Path("/usr/bin/time").exists() else None
 
 
-def run_once(argv: Sequence[str], stdout: int | None = subprocess.DEVNULL) -> Sample:
+def run_once(
+    argv: Sequence[str], stdout: int | None = subprocess.DEVNULL, env: dict[str, str] | None = None
+) -> Sample:
     """Wall time and peak RSS of one run. The RSS comes from GNU time when present: a child's
     ``ru_maxrss`` from ``wait4`` starts at the parent's RSS at fork on Linux."""
     command = list(argv)
     if TIME:
         command = ["/usr/bin/time", "-f", "%M", "-o", "/dev/stderr", *command]
     start = time.perf_counter()
-    process = subprocess.Popen(command, stdout=stdout, stderr=subprocess.PIPE)
+    process = subprocess.Popen(command, stdout=stdout, stderr=subprocess.PIPE, env=env)
     _, status, usage = os.wait4(process.pid, 0)
     wall = time.perf_counter() - start
     code = os.waitstatus_to_exitcode(status)
@@ -115,11 +117,25 @@ def bench_files(files: Sequence[Path], reader: Path | None, rounds: int) -> list
 
 
 def bench_startup(rounds: int) -> list[str]:
+    """``rtglint check --format concise`` on a 5 KB file against ``python -c "import lark"``,
+    alternately (so that a busy moment of the machine hits both), ``3 × rounds`` runs each
+    (at least 7) after one warm-up run of each. Both run with Python writing bytecode, as an
+    installed package does: with PYTHONDONTWRITEBYTECODE set, an editable install would
+    compile every module of the package again on every run."""
     target = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
-    lark = [run_once([sys.executable, "-c", "import lark"]).wall for _ in range(rounds * 3)]
     no_cache = _no_cache()
-    lint = [run_once(rtglint_argv("check", "--format", "concise", *no_cache, str(target))).wall
-            for _ in range(rounds * 3)]
+    commands = {
+        "lark": [sys.executable, "-c", "import lark"],
+        "rtglint": rtglint_argv("check", "--format", "concise", *no_cache, str(target)),
+    }
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    for command in commands.values():  # warm-up: bytecode, the parser cache
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    walls: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(max(7, rounds * 3)):
+        for name, command in commands.items():
+            walls[name].append(run_once(command, env=env).wall)
+    lark, lint = walls["lark"], walls["rtglint"]
     ratio = statistics.median(lint) / statistics.median(lark)
     return [
         "| start-up | median s (min–max) |",
