@@ -117,7 +117,13 @@ def code_fingerprint() -> str:
 
 
 @cache
-def _enabled_codes(selection: Selection) -> tuple[str, ...]:
+def _enabled_codes(selection: Selection) -> tuple[str, ...] | str:
+    """The codes ``selection`` enables; ``"all"`` for the empty selection, which enables every
+    code whatever the registry holds (and the code fingerprint changes with the registry):
+    saying so needs no rule module, so a run whose results all come from the cache never
+    imports the rules, the document model or numpy."""
+    if not selection.select and not selection.ignore:
+        return "all"
     from rtglint.registry import all_rules
 
     return tuple(rule.code for rule in all_rules() if selection.enabled(rule))

@@ -101,6 +101,37 @@ def test_the_default_cache_run_imports_the_cache_but_not_the_pool(tmp_path: Path
     assert _among(modules, lazy) == []
 
 
+def test_a_run_served_by_the_cache_imports_no_rules_and_no_numpy(tmp_path: Path) -> None:
+    """The common start-up of a hook in a repository: the cache is on, the file unchanged.
+    The default selection keys the cache without the registry, so nothing is parsed and no
+    rule module (nor the document model, lark or numpy) is imported; the output is the same."""
+    (tmp_path / ".git").mkdir()
+    broken = REPO / "examples" / "rtg20" / "broken_maya.rtg"
+    (tmp_path / "broken.rtg").write_bytes(broken.read_bytes())
+    first = _check(tmp_path, "--format", "concise", "broken.rtg")
+    assert first[0] == 1 and "RTG202" in first[1]
+    assert {"numpy", "rtglint.rules.counts"} <= first[2]
+    code, out, modules = _check(tmp_path, "--format", "concise", "broken.rtg")
+    assert (code, out) == first[:2]
+    heavy = ("numpy", "lark", "rtglint.rules", "rtglint.model.document", "rtglint.parse.document")
+    assert _among(modules, heavy + NEVER[:7]) == []
+
+
+def test_a_selection_still_keys_the_cache_by_the_codes_it_enables() -> None:
+    from rtglint.cache import options_key
+    from rtglint.engine import LintOptions
+    from rtglint.registry import all_rules
+    from rtglint.selection import Selection
+
+    def key(**selection: tuple[str, ...]) -> str:
+        return options_key(LintOptions(selection=Selection(**selection)))
+
+    every = tuple(rule.code for rule in all_rules())
+    assert key() != key(ignore=("RTG605",))
+    assert "RTG605" in key(select=every) and "RTG605" not in key(ignore=("RTG605",))
+    assert key(select=("RTG3",)) == key(select=tuple(c for c in every if c.startswith("RTG3")))
+
+
 def test_an_input_the_parser_never_sees_imports_no_parser(tmp_path: Path) -> None:
     (tmp_path / "notes.rtg").write_bytes(b"nothing marks a dialect here\n")
     code, out, modules = _check(tmp_path, "--no-cache", "--format", "concise", "notes.rtg")
