@@ -86,6 +86,18 @@ def content_digest(data: bytes) -> bytes:
 # --- what decides a result ---------------------------------------------------------------
 
 
+def grammar_folder() -> Path:
+    """Where the parser reads the grammars (:func:`rtglint.parse.grammars.grammar_dir`: in
+    an installed wheel beside the package's modules, in a source checkout at its top), found
+    without importing the parser or importlib.resources: a run the cache serves needs
+    neither."""
+    import rtglint
+
+    package = Path(rtglint.__file__).parent
+    installed = package / "grammar"
+    return installed if installed.is_dir() else package.parent / "grammar"
+
+
 @cache
 def code_fingerprint() -> str:
     """A hash of everything that computes a result besides the options: rtglint's source
@@ -93,13 +105,12 @@ def code_fingerprint() -> str:
     import importlib.util
 
     import rtglint
-    from rtglint.parse.grammars import grammar_dir
 
     digest = hashlib.blake2b(digest_size=32)
     digest.update(sys.version.encode())
     package = Path(rtglint.__file__).parent
     sources = sorted(package.rglob("*.py"))
-    folder = grammar_dir()
+    folder = grammar_folder()
     sources += sorted(folder.glob("*.lark")) if folder.is_dir() else []
     for name in DEPENDENCIES:
         spec = importlib.util.find_spec(name)

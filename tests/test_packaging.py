@@ -151,6 +151,16 @@ def test_the_installed_parser_loads_every_grammar(installed: Installed) -> None:
     assert location.resolve().is_relative_to(installed.root.resolve()), location
 
 
+def test_the_installed_cache_fingerprints_the_installed_grammars(installed: Installed) -> None:
+    code = (
+        "from rtglint.cache import grammar_folder; from rtglint.parse.grammars import grammar_dir; "
+        "print(grammar_folder() == grammar_dir(), grammar_folder())"
+    )
+    same, folder = _python(installed, code).split()
+    assert same == "True"
+    assert Path(folder).resolve().is_relative_to(installed.root.resolve()), folder
+
+
 def test_the_console_script_prints_the_version(installed: Installed) -> None:
     done = _checked([str(installed.script), "--version"], installed.cwd)
     assert done.stdout == f"rtglint {__version__}\n"

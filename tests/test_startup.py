@@ -113,8 +113,17 @@ def test_a_run_served_by_the_cache_imports_no_rules_and_no_numpy(tmp_path: Path)
     assert {"numpy", "rtglint.rules.counts"} <= first[2]
     code, out, modules = _check(tmp_path, "--format", "concise", "broken.rtg")
     assert (code, out) == first[:2]
-    heavy = ("numpy", "lark", "rtglint.rules", "rtglint.model.document", "rtglint.parse.document")
+    heavy = ("numpy", "lark", "rtglint.rules", "rtglint.model.document", "rtglint.parse",
+             "importlib.resources")
     assert _among(modules, heavy + NEVER[:7]) == []
+
+
+def test_the_cache_fingerprints_the_grammars_the_parser_reads() -> None:
+    from rtglint.cache import grammar_folder
+    from rtglint.parse.grammars import grammar_dir
+
+    assert grammar_folder().resolve() == grammar_dir().resolve()
+    assert sorted(grammar_folder().glob("*.lark"))
 
 
 def test_a_selection_still_keys_the_cache_by_the_codes_it_enables() -> None:
