@@ -184,14 +184,16 @@ def engine_code(
 
 
 _loaded = False
+_imported: list[str] = []  # the rule modules imported so far, a prefix of RULE_MODULES
 
 
 def _load() -> None:
     global _loaded
     if not _loaded:
         _loaded = True
-        for module in RULE_MODULES:
+        for module in RULE_MODULES[len(_imported):]:
             importlib.import_module(module)
+            _imported.append(module)
 
 
 def all_rules() -> list[Rule]:
@@ -200,10 +202,25 @@ def all_rules() -> list[Rule]:
     return [_RULES[code] for code in sorted(_RULES)]
 
 
-def get(code_or_name: str) -> Rule | None:
-    _load()
-    key = code_or_name.strip()
+def _lookup(key: str) -> Rule | None:
     return _RULES.get(key.upper()) or _BY_NAME.get(key.lower())
+
+
+def get(code_or_name: str) -> Rule | None:
+    """The rule of a code or a name. The rule modules are imported in catalog order only
+    until one has registered it, so a run whose inputs never reach the parser (unreadable,
+    binary, no dialect: RTG0xx, registered first) imports no check, nor numpy with them."""
+    key = code_or_name.strip()
+    found = _lookup(key)
+    while found is None and not _loaded:
+        if len(_imported) == len(RULE_MODULES):
+            _load()
+            break
+        module = RULE_MODULES[len(_imported)]
+        importlib.import_module(module)
+        _imported.append(module)
+        found = _lookup(key)
+    return found
 
 
 def checks_for(dialect: Dialect) -> Iterator[Rule]:

@@ -45,8 +45,11 @@ NEVER = (
     "rtglint.reporters.statistics",
     "rtglint.reporters.folding",
 )
-# Imported only to parse: an input that fails before the parser (no dialect) needs none.
-PARSER_ONLY = ("lark", "zipfile", "importlib.resources", "rtglint.parse")
+# Imported only to parse and check: an input that fails before the parser (unreadable, no
+# dialect) needs none of them; its codes (RTG0xx) are registered by rtglint.rules.input.
+PARSER_ONLY = ("lark", "zipfile", "importlib.resources", "rtglint.parse", "numpy",
+               "rtglint.model.document", "rtglint.rules.syntax", "rtglint.rules.counts",
+               "rtglint.rules.flags", "rtglint.rules.geometry", "rtglint.rules.animation")
 
 DRIVER = (
     "import sys\n"
@@ -268,3 +271,25 @@ def test_the_console_script_is_the_entry_point() -> None:
     assert project["scripts"]["rtglint"] == "rtglint.cli:run"
     main = (REPO / "rtglint" / "__main__.py").read_text(encoding="utf-8")
     assert "run()" in main
+
+
+REGISTRY = (
+    "import sys\n"
+    "from rtglint import registry\n"
+    "def loaded():\n"
+    "    return [m for m in registry.RULE_MODULES if m in sys.modules]\n"
+    "assert registry.get('RTG001').name == 'file-unreadable'\n"
+    "assert loaded() == ['rtglint.rules.input'], loaded()\n"
+    "assert 'numpy' not in sys.modules\n"
+    "assert registry.get('vertex-count-mismatch').code == 'RTG202'\n"
+    "assert loaded() == list(registry.RULE_MODULES[:3]), loaded()\n"
+    "assert registry.get('RTG999') is None\n"
+    "assert loaded() == list(registry.RULE_MODULES)\n"
+    "codes = [r.code for r in registry.all_rules()]\n"
+    "assert codes == sorted(codes) and 'RTG901' in codes and len(set(codes)) == len(codes)\n"
+)
+
+
+def test_the_registry_imports_rule_modules_only_until_it_finds_a_code(tmp_path: Path) -> None:
+    subprocess.run([sys.executable, "-c", REGISTRY], cwd=tmp_path, check=True, timeout=120,
+                   env={**os.environ, "PYTHONPATH": str(REPO)})
