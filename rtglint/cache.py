@@ -93,6 +93,18 @@ def content_digest(data: Buffer) -> bytes:
 # --- what decides a result ---------------------------------------------------------------
 
 
+def grammar_folder() -> Path:
+    """Where the parser reads the grammars (:func:`rtglint.parse.grammars.grammar_dir`: in
+    an installed wheel beside the package's modules, in a source checkout at its top), found
+    without importing the parser or importlib.resources: a run the cache serves needs
+    neither."""
+    import rtglint
+
+    package = Path(rtglint.__file__).parent
+    installed = package / "grammar"
+    return installed if installed.is_dir() else package.parent / "grammar"
+
+
 @cache
 def code_fingerprint() -> str:
     """A hash of everything that computes a result besides the options: rtglint's source
@@ -100,13 +112,12 @@ def code_fingerprint() -> str:
     import importlib.util
 
     import rtglint
-    from rtglint.parse.grammars import grammar_dir
 
     digest = hashlib.blake2b(digest_size=32)
     digest.update(sys.version.encode())
     package = Path(rtglint.__file__).parent
     sources = sorted(package.rglob("*.py"))
-    folder = grammar_dir()
+    folder = grammar_folder()
     sources += sorted(folder.glob("*.lark")) if folder.is_dir() else []
     for name in DEPENDENCIES:
         spec = importlib.util.find_spec(name)
@@ -124,7 +135,13 @@ def code_fingerprint() -> str:
 
 
 @cache
-def _enabled_codes(selection: Selection) -> tuple[str, ...]:
+def _enabled_codes(selection: Selection) -> tuple[str, ...] | str:
+    """The codes ``selection`` enables; ``"all"`` for the empty selection, which enables every
+    code whatever the registry holds (and the code fingerprint changes with the registry):
+    saying so needs no rule module, so a run whose results all come from the cache never
+    imports the rules, the document model or numpy."""
+    if not selection.select and not selection.ignore:
+        return "all"
     from rtglint.registry import all_rules
 
     return tuple(rule.code for rule in all_rules() if selection.enabled(rule))
