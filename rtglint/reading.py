@@ -15,12 +15,13 @@ from __future__ import annotations
 import mmap
 import re
 from dataclasses import dataclass, field
-from typing import BinaryIO
-
-import numpy as np
+from typing import TYPE_CHECKING, BinaryIO
 
 from rtglint.model.finding import Finding, Issue
 from rtglint.source import CHECKPOINT, Buffer, Hollow, SourceText, Span, read_range, release
+
+if TYPE_CHECKING:
+    import numpy as np
 
 # Control bytes that no RTG file contains. TAB, LF, CR and a DOS end-of-file mark (0x1A,
 # at the very end only) are text.
@@ -153,6 +154,8 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     size = len(data)
     if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
         return None
+    import numpy as np  # big files only: a small run never imports it here
+
     tag_lines: list[np.ndarray] = []  # file offsets of lines that start with an upper-case letter
     tag_numbers: list[np.ndarray] = []  # and their 1-based line numbers
     checkpoints: list[np.ndarray] = []
@@ -204,6 +207,8 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
 
 def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarray:
     """For each line start, whether the line's first byte after blanks is A-Z."""
+    import numpy as np
+
     at = starts.copy()
     first = array[at]
     blank = np.flatnonzero((first == 32) | (first == 9))

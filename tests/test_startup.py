@@ -90,6 +90,8 @@ def test_a_small_concise_run_imports_only_what_it_needs(tmp_path: Path) -> None:
     assert code == 0, out
     assert "rtglint.reporters.concise" in modules and "lark" in modules
     assert _among(modules, NEVER) == []
+    # the grammars are found from the package's path; did-you-mean is for findings only
+    assert _among(modules, ("importlib.resources", "zipfile", "difflib")) == []
 
 
 def test_the_default_cache_run_imports_the_cache_but_not_the_pool(tmp_path: Path) -> None:

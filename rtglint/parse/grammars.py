@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import re
 from functools import cache
-from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,10 +18,11 @@ if TYPE_CHECKING:
 
 
 def grammar_dir() -> Path:
-    installed = resources.files("rtglint") / "grammar"
-    if installed.is_dir():
-        return Path(str(installed))
-    return Path(__file__).resolve().parents[2] / "grammar"
+    """``rtglint/grammar`` in an installed wheel, else the checkout's top-level ``grammar``
+    (found from this file, not with importlib.resources: its import costs every run)."""
+    package = Path(__file__).resolve().parents[1]
+    installed = package / "grammar"
+    return installed if installed.is_dir() else package.parent / "grammar"
 
 
 def grammar_path(dialect: Dialect) -> Path:

@@ -9,7 +9,6 @@ A bad row of a bulk list is diagnosed token by token so the column points at the
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Iterable
 from functools import cache, lru_cache
@@ -120,6 +119,8 @@ def foreign_dialect(word: str, dialect: Dialect) -> Dialect | None:
 @lru_cache(maxsize=1024)  # a file repeats its unknown tags
 def unknown_tag_suggestion(word: str, dialect: Dialect) -> str:
     candidates = sorted(_TAGS[dialect]) or sorted(_TAGS[Dialect.RTG20])
+    import difflib  # only for a suggestion
+
     match = difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)
     return f"; did you mean {match[0]}?" if match else ""
 

@@ -13,7 +13,6 @@ because rules never set their own severity.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -655,6 +654,8 @@ def _line_after_flags(doc: Document) -> Span:
 
 def _nearest_known(name: str) -> str | None:
     """The known flag ``name`` is most probably a misspelling of, if any."""
+    import difflib  # only for a suggestion
+
     close = difflib.get_close_matches(name, sorted(KNOWN_FLAGS), n=1, cutoff=0.85)
     return close[0] if close else None
 
