@@ -128,6 +128,7 @@ class _Builder:
         self.hierarchy_lists: list[HierarchyList] = []
         self.objects: list[_ObjectParts] = []  # sections waiting for their small lists
         self.small = SmallLists(dialect)
+        self.checks: dict[tuple[str, str], RowCheck] = {}
         self.texture_tables: list[TextureTable] = []
         self.animation_lists: list[AnimationList] = []
         self.stream: list[StreamLine] = []
@@ -424,8 +425,14 @@ class _Builder:
         ))
 
     def row_check(self, kind: str, tag: str) -> RowCheck:
-        pattern = row_pattern(self.dialect, _ROW_TERMINAL[kind])
-        return RowCheck(tag, pattern, self.dialect, self.source, self.issues.append)
+        """What the rows of a ``kind`` list must look like (one per kind and tag: the same
+        for every object)."""
+        check = self.checks.get((kind, tag))
+        if check is None:
+            pattern = row_pattern(self.dialect, _ROW_TERMINAL[kind])
+            check = self.checks[(kind, tag)] = RowCheck(tag, pattern, self.dialect, self.source,
+                                                        self.issues.append)
+        return check
 
     def duplicate_list(self, tag: Word, first: Word, path: str) -> None:
         from rtglint.model.finding import Related
