@@ -665,7 +665,7 @@ _ALL_POLYGON = bytes(b for b in range(256) if _POLYGON_BYTES[b])
 def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) -> PolygonList | None:
     """All polygons of a block in one go, or None when any row needs a closer look (then
     the slow path checks and reports row by row)."""
-    raw = piece.body.encode("latin-1")
+    raw = piece.raw()
     if raw.translate(None, _ALL_POLYGON):
         return None
     tokens = bulk.scan(raw)
@@ -716,7 +716,7 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     integral = number & (group != _NORMAL) & (group != _COLOR)
     if fractional[integral].any():
         return None
-    cleaned = raw.translate(_TAGS_TO_SPACE).decode("latin-1")
+    cleaned = raw.translate(_TAGS_TO_SPACE)
     numbers = _fromstring(cleaned)
     if numbers is None or numbers.size != int(number.sum()):
         return None
