@@ -4,7 +4,7 @@ RTG is line-oriented ASCII. The text is decoded as latin-1 so that every byte st
 character (columns stay byte columns, and nothing is lost); what is not ASCII is reported.
 
 A large file is read through a memory map (:func:`load`) and, when it is plain ASCII with one
-kind of line end, decoded *hollowed* (:func:`hollowed`): one pass over its bytes, 4 MiB at a
+kind of line end, decoded *hollowed* (:func:`hollowed`): one pass over its bytes, 1 MiB at a
 time, checks them and finds its row lists, and the text the parser gets leaves out the
 inside of every big list (see :mod:`rtglint.source`). Neither a ``bytes`` copy of the file
 nor a ``str`` of it is ever made; what the pass has read is released again.
@@ -54,10 +54,11 @@ def _escaped(raw: bytes) -> str:
 
 MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped and may be hollowed
 HOLLOW_AT = 1 << 18  # a list's rows from 256 KiB on are left out of a hollowed text
-PASS_CHUNK = 1 << 22  # the reading pass looks at 4 MiB at a time
+PASS_CHUNK = 1 << 20  # the reading pass looks at 1 MiB at a time
 _LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
 _NOT_BLANK = re.compile(rb"[^ \t]")
 _FIRST_NOT_BLANK = re.compile(rb"[^ \t\r\n]")
+_OBJECT_START = re.compile(rb"^[ \t]*OBJECT_START\b", re.MULTILINE)
 
 
 def load(handle: BinaryIO, size: int) -> Buffer:
@@ -153,8 +154,11 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     size = len(data)
     if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
         return None
-    tag_lines: list[np.ndarray] = []  # file offsets of lines that start with an upper-case letter
-    tag_numbers: list[np.ndarray] = []  # and their 1-based line numbers
+    # Lines that start with an upper-case letter (tags) and are followed by hollow_at bytes
+    # or more before the next such line: (offset, line number, next offset, its line number).
+    gaps: list[np.ndarray] = []
+    last = np.zeros((1, 2), dtype=np.int64)  # the last tag line so far (its gap is open)
+    has_last = False
     checkpoints: list[np.ndarray] = []
     line = 1  # number of the first line of the chunk
     carriage_returns = crlf = 0
@@ -173,15 +177,20 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
         starts[0] = 0
         checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
         upper = _upper_first(raw, array, starts)
-        tag_lines.append(starts[upper] + position)
-        tag_numbers.append(np.flatnonzero(upper) + line)
+        tags = np.stack((starts[upper] + position, np.flatnonzero(upper) + line), axis=1)
+        if has_last:
+            tags = np.concatenate((last, tags))
+        if tags.shape[0]:
+            big = np.flatnonzero(tags[1:, 0] - tags[:-1, 0] >= hollow_at)
+            gaps.append(np.concatenate((tags[big], tags[big + 1]), axis=1))
+            last, has_last = tags[-1:].copy(), True
         line += starts.size
         position = end
     if carriage_returns and (carriage_returns != crlf or crlf != line - 1):
         return None  # bare CR or mixed line ends: RTG005 the ordinary way
-    tags = np.concatenate(tag_lines).tolist()
-    numbers = np.concatenate(tag_numbers).tolist()
-    hollows = _hollows(data, tags, numbers, line, hollow_at)
+    if has_last and size - int(last[0, 0]) >= hollow_at:  # the last tag's list runs to the end
+        gaps.append(np.array([[last[0, 0], last[0, 1], size, line]], dtype=np.int64))
+    hollows = _hollows(data, np.concatenate(gaps) if gaps else np.zeros((0, 4), np.int64), hollow_at)
     if not hollows:
         return None
     pieces: list[str] = []
@@ -219,24 +228,19 @@ def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarra
     return (first >= 65) & (first <= 90)
 
 
-def _hollows(data: Buffer, tags: list[int], numbers: list[int], lines_end: int,
-             hollow_at: int) -> list[tuple[int, int, int]]:
+def _hollows(data: Buffer, gaps: np.ndarray, hollow_at: int) -> list[tuple[int, int, int]]:
     """(start, end, newlines) of the rows to leave out: from the second row of each list
-    (after the first OBJECT_START) up to the next line that starts with a tag."""
+    (after the first OBJECT_START) up to the next line that starts with a tag. ``gaps``
+    holds the tag lines followed by ``hollow_at`` bytes or more (offset, line number, and
+    the next tag line's): a file of many tag lines costs no loop over them."""
+    first_object = _OBJECT_START.search(data)
+    if first_object is None:
+        return []
     out: list[tuple[int, int, int]] = []
-    in_object = False
-    size = len(data)
-    for k, start in enumerate(tags):
+    for start, number, stop, stop_line in gaps[gaps[:, 0] >= first_object.start()].tolist():
         line_end = data.find(b"\n", start) + 1
         words = data[start:min(line_end, start + 256)].split()
-        word = words[0] if words else b""
-        if word == b"OBJECT_START":
-            in_object = True
-        if not in_object or word not in _LIST_TAGS:
-            continue
-        stop = tags[k + 1] if k + 1 < len(tags) else size
-        stop_line = numbers[k + 1] if k + 1 < len(tags) else lines_end
-        if stop - line_end < hollow_at:
+        if not words or words[0] not in _LIST_TAGS or stop - line_end < hollow_at:
             continue
         first_row = _FIRST_NOT_BLANK.search(data, line_end, stop)
         if first_row is None:
@@ -244,7 +248,6 @@ def _hollows(data: Buffer, tags: list[int], numbers: list[int], lines_end: int,
         second = data.find(b"\n", first_row.start(), stop) + 1
         if second <= 0 or stop - second < hollow_at:
             continue
-        second_line = numbers[k] + data.count(b"\n", start, second) if isinstance(data, bytes) \
-            else numbers[k] + data[start:second].count(b"\n")
+        second_line = number + data[start:second].count(b"\n")
         out.append((second, stop, stop_line - second_line))
     return out
