@@ -241,3 +241,16 @@ def test_a_memory_mapped_file_is_served_from_the_cache(tmp_path: Path, small_thr
     results = ResultCache(tmp_path / "cache")
     results.put(str(path), options, linted)
     assert results.get(str(path), options) == linted.result
+
+
+def test_many_tag_lines_go_the_ordinary_way(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    path = tmp_path / "tags.rtg"
+    path.write_bytes(b"HEADER_TITLE x\n" + b"A\n" * 20000 + b"OBJECT_START o\nVERTEX\n" + b"  1 2 3\n" * 3000)
+    expected = _findings(path)
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    with open(path, "rb") as handle:
+        source = reading.decode(reading.load(handle, path.stat().st_size), str(path)).source
+    assert source is not None and len(source.hollows) == 1
+    assert _findings(path) == expected
