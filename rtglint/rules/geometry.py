@@ -69,28 +69,58 @@ def _number(value: float) -> str:
     return f"{value:.6g}"
 
 
+_CHUNK = 1 << 20  # rows or index entries at a time: bounded temporaries on a big list
+
+
 def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
     """Per polygon: how many ``v`` indices it writes and how many of them repeat an earlier
-    one of the same polygon (``[0, 1, 2, 2]`` → 4 and 1)."""
+    one of the same polygon (``[0, 1, 2, 2]`` → 4 and 1). Polygons are taken a run of about
+    :data:`_CHUNK` indices at a time (each polygon whole), so the sort keys stay small."""
     group = polygons.v
     lengths = group.lengths()
     count = len(polygons)
-    if not group.index.size:
-        return lengths, np.zeros(count, dtype=np.int64)
-    owner = group.rows_of_entries()
-    low = int(group.index.min())
-    spread = int(group.index.max()) - low + 1
+    repeats = np.zeros(count, dtype=np.int64)
+    start = group.start
+    first = 0
+    while first < count:
+        # the polygons from `first` whose indices fit in one chunk (at least one polygon)
+        last = int(np.searchsorted(start, int(start[first]) + _CHUNK, side="right")) - 1
+        last = min(max(last, first + 1), count)
+        a, b = int(start[first]), int(start[last])
+        if b > a:
+            repeats[first:last] = _repeats(group.index[a:b], lengths[first:last])
+        first = last
+    return lengths, repeats
+
+
+def _repeats(index: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """How many of each polygon's indices repeat an earlier one (its indices in a row in
+    ``index``, ``lengths`` of them per polygon)."""
+    count = int(lengths.shape[0])
+    owner = np.repeat(np.arange(count, dtype=np.int64), lengths)
+    index = index.astype(np.int64)
+    low = int(index.min())
+    spread = int(index.max()) - low + 1
     if count * spread < 2**62:  # one sort of a combined (polygon, index) key
-        keys = np.sort(owner * spread + (group.index - low))
+        keys = np.sort(owner * spread + (index - low))
         same = keys[1:] == keys[:-1]
         owner_sorted = keys // spread
     else:
-        order = np.lexsort((group.index, owner))
+        order = np.lexsort((index, owner))
         owner_sorted = owner[order]
-        index_sorted = group.index[order]
+        index_sorted = index[order]
         same = (owner_sorted[1:] == owner_sorted[:-1]) & (index_sorted[1:] == index_sorted[:-1])
-    repeats = np.bincount(owner_sorted[1:][same], minlength=count).astype(np.int64)
-    return lengths, repeats
+    return np.bincount(owner_sorted[1:][same], minlength=count)
+
+
+def _lengths(values: np.ndarray) -> np.ndarray:
+    """The length of each row of ``values`` (n × 3), :data:`_CHUNK` rows at a time (the
+    squares of a million-row list at once would be its size again)."""
+    out = np.empty(values.shape[0], dtype=np.float64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for a in range(0, values.shape[0], _CHUNK):
+            np.sqrt(np.square(values[a : a + _CHUNK]).sum(axis=1), out=out[a : a + _CHUNK])
+    return out
 
 
 def _repeat_findings(doc: Document, batch: Batch[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
@@ -229,8 +259,8 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         rows = batch.rows
         values = rows.values[:, :3]
         finite = np.isfinite(values).all(axis=1)
-        with np.errstate(invalid="ignore", over="ignore"):
-            length = np.sqrt(np.square(values).sum(axis=1))
+        length = _lengths(values)
+        with np.errstate(invalid="ignore"):
             bad = rows.valid & finite & (np.abs(length - 1.0) > NORMAL_TOLERANCE)
         for obj, row, at in batch.locate(bad.nonzero()[0]):
             yield Finding(_row_values_span(doc, rows, at),
@@ -243,8 +273,8 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             continue
         values = polygons.normal
         finite = np.isfinite(values).all(axis=1)
-        with np.errstate(invalid="ignore", over="ignore"):
-            length = np.sqrt(np.square(values).sum(axis=1))
+        length = _lengths(values)
+        with np.errstate(invalid="ignore"):
             bad = (polygons.valid & polygons.has_normal & finite
                    & (np.abs(length - 1.0) > NORMAL_TOLERANCE))
         for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
