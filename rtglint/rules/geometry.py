@@ -399,13 +399,17 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         for k in np.flatnonzero(broken).tolist():
             checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
         located = [where.get(obj.index, (-1, 0, 0)) for obj in objects]
+        index = polygons.v.index
+        if len(objects) == 1:  # a big object: no per-index arrays beyond the mask
+            b, first_row, size = located[0]
+            if b >= 0:
+                used[b][first_row + index[(index >= 0) & (index < size)]] = True
+            continue
         owner_batch = polygon_batch.per_row([b for b, _, _ in located])
         first = polygon_batch.per_row([f for _, f, _ in located])
-        size = polygon_batch.per_row([n for _, _, n in located])
-        group = polygons.v
-        entry_owner = group.rows_of_entries()
-        index = group.index
-        inside = (owner_batch[entry_owner] >= 0) & (index >= 0) & (index < size[entry_owner])
+        size_of = polygon_batch.per_row([n for _, _, n in located])
+        entry_owner = polygons.v.rows_of_entries()
+        inside = (owner_batch[entry_owner] >= 0) & (index >= 0) & (index < size_of[entry_owner])
         target_batch = owner_batch[entry_owner][inside]
         target_row = (first[entry_owner] + index)[inside]
         for b in np.unique(target_batch).tolist():
