@@ -152,6 +152,31 @@ def _has_option(option: str) -> bool:
     return option in result.stdout
 
 
+def _spin_pair(spins: int, together: bool) -> float:
+    """Wall time of two processes of pure Python arithmetic, at once or one after the other."""
+    argv = [sys.executable, "-c", f"s = 0\nfor i in range({spins}):\n    s += i * i\n"]
+    start = time.perf_counter()
+    if together:
+        children = [subprocess.Popen(argv) for _ in range(2)]
+        for child in children:
+            child.wait()
+    else:
+        for _ in range(2):
+            subprocess.run(argv, check=True)
+    return time.perf_counter() - start
+
+
+def machine_ceiling(rounds: int, spins: int = 30_000_000) -> float:
+    """What two processes gain on this machine at all (the ceiling of ``--jobs 2``): the
+    median of serial / together for the same CPU-bound work, rounds interleaved. Virtual
+    cores shared with other guests give much less than 2."""
+    serial, together = [], []
+    for _ in range(rounds):
+        serial.append(_spin_pair(spins, together=False))
+        together.append(_spin_pair(spins, together=True))
+    return statistics.median(serial) / statistics.median(together)
+
+
 def bench_batch(out: Path, rounds: int, count: int) -> list[str]:
     folder = out / "batch"
     if not folder.exists() or len(list(folder.glob("*.rtg"))) != count:
@@ -172,6 +197,7 @@ def bench_batch(out: Path, rounds: int, count: int) -> list[str]:
         lines.append(f"| {count} files, --jobs {jobs} | {m:.2f} ({lo:.2f}–{hi:.2f}) |")
     speedup = statistics.median(results["1"]) / statistics.median(results["2"])
     lines.append(f"| speed-up --jobs 2 vs 1 (target ≥ 1.7) | {speedup:.2f} |")
+    lines.append(f"| the machine: 2 processes of pure Python vs 1 after the other | {machine_ceiling(rounds):.2f} |")
     if cache:
         cache_dir = out / "cache"
         firsts, seconds = [], []

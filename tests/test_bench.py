@@ -46,3 +46,12 @@ def test_run_script_produces_its_table(tmp_path: Path) -> None:
     report = (tmp_path / "report.md").read_text()
     assert "| maya_200.rtg |" in report and "rtglint/C" in report
     assert "ratio (target ≤ 1.5)" in report
+
+
+def test_machine_ceiling_is_a_ratio() -> None:
+    sys.path.insert(0, str(BENCH))
+    try:
+        import run
+    finally:
+        sys.path.remove(str(BENCH))
+    assert 0.2 < run.machine_ceiling(1, spins=20_000) < 10
