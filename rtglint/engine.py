@@ -29,7 +29,7 @@ from rtglint.reading import decode, load
 from rtglint.registry import Resources, Rule, RuleContext, Severity, checks_for, get
 from rtglint.resources import FolderResources
 from rtglint.selection import Selection
-from rtglint.source import SourceText, Span
+from rtglint.source import Buffer, SourceText, Span
 
 if TYPE_CHECKING:
     from rtglint.baseline import Baseline
@@ -99,18 +99,19 @@ def _result(
 
 
 def lint_bytes(
-    data: bytes,
+    data: Buffer,
     path: str,
     options: LintOptions | None = None,
     resources: Resources | None = None,
 ) -> FileResult:
-    """Lint one file's bytes. Never raises for any input."""
+    """Lint one file's bytes (or its memory map: :func:`rtglint.reading.load`). Never
+    raises for any input."""
     with collector_paused():
         return _lint_bytes(data, path, options, resources)
 
 
 def _lint_bytes(
-    data: bytes,
+    data: Buffer,
     path: str,
     options: LintOptions | None,
     resources: Resources | None,
