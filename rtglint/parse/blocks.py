@@ -173,7 +173,7 @@ class ObjectReader:
         return read, pos, line, line_start
 
 
-_READY: set[int] = set()  # id() of the parsers whose lexers read objects whole
+_READY = "_rtglint_reads_objects_whole"  # set on a parser whose lexers do
 
 
 def read_objects_whole(lark: Lark) -> None:
@@ -181,9 +181,9 @@ def read_objects_whole(lark: Lark) -> None:
     token (once per parser; the parsers are built once and kept)."""
     from lark import Token
 
-    if id(lark) in _READY:
+    if getattr(lark, _READY, False):
         return
-    _READY.add(id(lark))
+    setattr(lark, _READY, True)
     lexer = getattr(lark.parser, "lexer", None)
     states = getattr(lexer, "lexers", None)
     if not states or "OBJECT_START" not in {t.name for t in lark.terminals}:
