@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from rtglint.model.document import Word
-from rtglint.parse.grammars import ROWS_END, ROWS_START, hidden_lines
+from rtglint.parse.grammars import rows_at
 from rtglint.parse.rows import RowPiece
 from rtglint.source import Span
 
@@ -154,15 +154,11 @@ class ObjectReader:
                 return None
             next_line(listed)
             pieces: tuple[RowPiece, ...] = ()
-            if ROWS_START.match(text, pos, limit):
-                rows_end = ROWS_END.search(text, pos, limit)
-                if rows_end is None:  # rows to the end of the file: no OBJECT_END
-                    return None
-                stop = rows_end.end()
+            rows = rows_at(text, pos, limit)  # as the lexer reads a ROWS token
+            if rows is not None:
+                stop, lines, after = rows
                 pieces = (RowPiece(text, line, False, pos, stop),)
-                line += text.count("\n", pos, stop) + hidden_lines(text, pos, stop)
-                line_start = text.rfind("\n", pos, stop) + 1
-                pos = stop
+                line, line_start, pos = line + lines, after, stop
             lists.append(ListText(_LIST_KIND[tag.text], tag, space, pieces))
         closing = self.end.match(text, pos, limit)
         if closing is None:

@@ -72,8 +72,8 @@ def _root_lexer_without_rows(lark: Lark) -> None:
 # search is the same match at memory speed (the reader guarantees a final newline and no bare
 # CR). The token carries no copy of its rows: its value is empty and its start_pos/end_pos
 # say where the rows are, so the builder slices one list at a time (rows_text()).
-ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
-ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
+_ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
+_ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
 
 
 def rows_text(token: Token, text: str) -> str:
@@ -81,7 +81,7 @@ def rows_text(token: Token, text: str) -> str:
     return str(token) or text[token.start_pos or 0 : token.end_pos or 0]
 
 
-def hidden_lines(text: str, start: int, end: int) -> int:
+def _hidden_lines(text: str, start: int, end: int) -> int:
     """The lines that the rows left out of a hollowed text (:mod:`rtglint.source`) stand for
     between ``start`` and ``end``: each is one line ``\\x00`` + count, a byte no text that
     reaches the parser holds otherwise."""
@@ -95,6 +95,20 @@ def hidden_lines(text: str, start: int, end: int) -> int:
         hidden += int(count) if count.isdigit() else 0
         at = text.find("\x00", newline, end)
     return hidden
+
+
+def rows_at(text: str, pos: int, limit: int) -> tuple[int, int, int] | None:
+    """The rows of a list that start at ``pos``: where they end (at the next line that starts
+    with a tag, else at ``limit``), how many lines they take (those a hollowed text left out
+    included) and where the line after them starts; None when no rows start there."""
+    if not _ROWS_START.match(text, pos, limit):
+        return None
+    found = _ROWS_END.search(text, pos, limit)
+    end = found.end() if found else limit
+    last_newline = text.rfind("\n", pos, end)
+    if last_newline < 0:
+        return None
+    return end, text.count("\n", pos, end) + _hidden_lines(text, pos, end), last_newline + 1
 
 
 def _scan_rows_fast(lark: Lark) -> None:
@@ -114,16 +128,13 @@ def _scan_rows_fast(lark: Lark) -> None:
             whole: str = lex_state.text.text
             limit: int = lex_state.text.end
             pos: int = counter.char_pos
-            if not ROWS_START.match(whole, pos, limit):
+            rows = rows_at(whole, pos, limit)
+            if rows is None:
                 return regular(lex_state, parser_state)
-            found = ROWS_END.search(whole, pos, limit)
-            end = found.end() if found else limit
-            last_newline = whole.rfind("\n", pos, end)
-            if last_newline < 0:
-                return regular(lex_state, parser_state)
+            end, lines, line_start = rows
             token = Token("ROWS", "", pos, counter.line, counter.column)
-            counter.line += whole.count("\n", pos, end) + hidden_lines(whole, pos, end)
-            counter.line_start_pos = last_newline + 1
+            counter.line += lines
+            counter.line_start_pos = line_start
             counter.char_pos = end
             counter.column = end - counter.line_start_pos + 1
             token.end_line, token.end_column, token.end_pos = counter.line, counter.column, end
