@@ -61,6 +61,14 @@ class Batch(Generic[T]):
         """One value per object (in ``objects`` order) spread to each of its batch rows."""
         return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
 
+    def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
+        """One value per object spread to each index of ``group`` (this batch's polygons'
+        ``v``, ``n`` or ``t`` group). A batch of one object gets a read-only broadcast of
+        its value: a big object costs no array the size of its indices."""
+        if len(self.objects) == 1:
+            return np.broadcast_to(np.int64(values[0]), group.index.shape)
+        return self.per_row(values)[group.rows_of_entries()]
+
     def first_per_object(self, mask: np.ndarray) -> Iterator[tuple[ObjectSection, int, int, int]]:
         """For each object with a True row in ``mask`` (one bool per batch row): the object,
         its first such row, that row in the batch, and how many other rows of it are True."""

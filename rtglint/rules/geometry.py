@@ -399,21 +399,20 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         for k in np.flatnonzero(broken).tolist():
             checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
         located = [where.get(obj.index, (-1, 0, 0)) for obj in objects]
-        index = polygons.v.index
-        if len(objects) == 1:  # a big object: no per-index arrays beyond the mask
+        group = polygons.v
+        index = group.index
+        if len(objects) == 1:  # a big object: its first row is one number, not an array to add
             b, first_row, size = located[0]
             if b >= 0:
                 used[b][first_row + index[(index >= 0) & (index < size)]] = True
             continue
-        owner_batch = polygon_batch.per_row([b for b, _, _ in located])
-        first = polygon_batch.per_row([f for _, f, _ in located])
-        size_of = polygon_batch.per_row([n for _, _, n in located])
-        entry_owner = polygons.v.rows_of_entries()
-        inside = (owner_batch[entry_owner] >= 0) & (index >= 0) & (index < size_of[entry_owner])
-        target_batch = owner_batch[entry_owner][inside]
-        target_row = (first[entry_owner] + index)[inside]
-        for b in np.unique(target_batch).tolist():
-            used[b][target_row[target_batch == b]] = True
+        owner_batch = polygon_batch.per_entry(group, [b for b, _, _ in located])
+        first = polygon_batch.per_entry(group, [f for _, f, _ in located])
+        size = polygon_batch.per_entry(group, [n for _, _, n in located])
+        inside = (owner_batch >= 0) & (index >= 0) & (index < size)
+        for b in sorted({b for b, _, _ in located if b >= 0}):
+            chosen = inside & (owner_batch == b)
+            used[b][first[chosen] + index[chosen]] = True
     for b, batch in enumerate(vertex_batches):
         vertices = batch.rows
         eligible = batch.per_row([obj.index in checked for obj in batch.objects]).astype(bool)

@@ -35,14 +35,8 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
             continue
         lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
         index = group.index
-        if len(lists) == 1:  # a big object: one limit, no per-index arrays beyond the mask
-            if lists[0] is None:
-                continue
-            bad = ((index < 0) | (index >= lists[0].count)).nonzero()[0]
-        else:
-            limit = batch.per_row([found.count if found is not None else -1 for found in lists])
-            limit = limit[group.rows_of_entries()]
-            bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
+        limit = batch.per_entry(group, [found.count if found is not None else -1 for found in lists])
+        bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
         owners = np.searchsorted(group.start, bad, side="right") - 1  # the polygon of each
         keep = polygons.valid[owners]
         bad, owners = bad[keep], owners[keep]
