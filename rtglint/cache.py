@@ -45,6 +45,7 @@ from typing import TYPE_CHECKING
 
 from rtglint.companions import Consulted, still_answered
 from rtglint.diagnostics import FileResult
+from rtglint.dialect import grammar_dir
 from rtglint.source import Buffer, read_range
 
 if TYPE_CHECKING:
@@ -93,18 +94,6 @@ def content_digest(data: Buffer) -> bytes:
 # --- what decides a result ---------------------------------------------------------------
 
 
-def grammar_folder() -> Path:
-    """Where the parser reads the grammars (:func:`rtglint.parse.grammars.grammar_dir`: in
-    an installed wheel beside the package's modules, in a source checkout at its top), found
-    without importing the parser or importlib.resources: a run the cache serves needs
-    neither."""
-    import rtglint
-
-    package = Path(rtglint.__file__).parent
-    installed = package / "grammar"
-    return installed if installed.is_dir() else package.parent / "grammar"
-
-
 @cache
 def code_fingerprint() -> str:
     """A hash of everything that computes a result besides the options: rtglint's source
@@ -117,7 +106,7 @@ def code_fingerprint() -> str:
     digest.update(sys.version.encode())
     package = Path(rtglint.__file__).parent
     sources = sorted(package.rglob("*.py"))
-    folder = grammar_folder()
+    folder = grammar_dir()  # from rtglint.dialect: the parser is not imported
     sources += sorted(folder.glob("*.lark")) if folder.is_dir() else []
     for name in DEPENDENCIES:
         spec = importlib.util.find_spec(name)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 from enum import StrEnum
+from pathlib import Path
 
 
 class Dialect(StrEnum):
@@ -19,6 +20,16 @@ class Dialect(StrEnum):
 class Profile(StrEnum):
     MAYA = "maya"
     POWERANIMATOR = "poweranimator"
+
+
+def grammar_dir() -> Path:
+    """Where the dialects' grammars are: ``rtglint/grammar`` in an installed wheel, else the
+    checkout's top-level ``grammar``. Found from this file, not with importlib.resources
+    (its import costs every run), and here, so that the result cache fingerprints them
+    without importing the parser."""
+    package = Path(__file__).resolve().parent
+    installed = package / "grammar"
+    return installed if installed.is_dir() else package.parent / "grammar"
 
 
 # `0001.0: X_Rotate 1.58 ...` as the first non-blank line.

@@ -124,7 +124,7 @@ def test_a_run_served_by_the_cache_imports_no_rules_and_no_numpy(tmp_path: Path)
 
 
 def test_the_cache_fingerprints_the_grammars_the_parser_reads() -> None:
-    from rtglint.cache import grammar_folder
+    from rtglint.cache import grammar_dir as grammar_folder
     from rtglint.parse.grammars import grammar_dir
 
     assert grammar_folder().resolve() == grammar_dir().resolve()

@@ -11,18 +11,10 @@ from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from rtglint.dialect import Dialect
+from rtglint.dialect import Dialect, grammar_dir
 
 if TYPE_CHECKING:
     from lark import Lark, Token
-
-
-def grammar_dir() -> Path:
-    """``rtglint/grammar`` in an installed wheel, else the checkout's top-level ``grammar``
-    (found from this file, not with importlib.resources: its import costs every run)."""
-    package = Path(__file__).resolve().parents[1]
-    installed = package / "grammar"
-    return installed if installed.is_dir() else package.parent / "grammar"
 
 
 def grammar_path(dialect: Dialect) -> Path:
