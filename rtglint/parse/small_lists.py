@@ -135,8 +135,7 @@ class SmallLists:
     def _alone(self, kind: _Kind, pending: Pending) -> None:
         if kind.width:
             pending.table = decode_rows([pending.piece], kind.width, counters_on=kind.counters_on,
-                                        check=pending.check,
-                                        max_width=kind.max_width if kind.max_width != kind.width else None)
+                                        check=pending.check, max_width=kind.max_width)
         else:
             pending.table = decode_polygons([pending.piece], counters_on=kind.counters_on,
                                             check=pending.check)
