@@ -4,7 +4,8 @@ Linting a file allocates millions of small objects (tokens, subtrees, records, s
 are alive to the end of the file and form no reference cycles; reference counting frees
 them. The cyclic collector would walk all of them again each time enough new ones pile up:
 on a file of 10^5 small objects that was half the time of the parse and the build, and a
-fifth of the rules'. It is paused for the file and left as it was after.
+fifth of the rules'. It is paused for each file the engine lints (``engine.lint_bytes``: the parse, the build
+and the rules) and left as it was after.
 """
 
 from __future__ import annotations

@@ -11,7 +11,6 @@ from typing import TypeVar
 
 from lark import Token, Tree
 
-from rtglint.collector import collector_paused
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.document import (
     AnimationList,
@@ -61,11 +60,10 @@ _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord
 
 def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None) -> Document:
     """Parse ``source`` as ``dialect`` and build its document; never raises on bad input."""
-    with collector_paused():  # nothing here is in a cycle
-        result = parse_text(source, dialect)
-        if source.hollows and result.issues:  # a hollowed text parses whole when anything is off
-            return parse_document(source.whole(), dialect, profile)
-        document = _Builder(source, dialect, profile, result).build()
+    result = parse_text(source, dialect)
+    if source.hollows and result.issues:  # a hollowed text parses whole when anything is off
+        return parse_document(source.whole(), dialect, profile)
+    document = _Builder(source, dialect, profile, result).build()
     if not source.fully_read():  # rows left out of the text that no list decoded
         return parse_document(source.whole(), dialect, profile)
     return document
