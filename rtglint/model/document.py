@@ -7,7 +7,6 @@ section carries its structural ``pointer`` (``/objects/2``). Numeric rows live i
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -178,14 +177,13 @@ class UsesMaterial:
 @dataclass(frozen=True, slots=True)
 class RowCut:
     """Rows ``start:stop`` of a table decoded together with other lists' rows
-    (:mod:`rtglint.parse.small_lists`), cut out by ``cut`` only when a rule asks for this
-    list's own table: most rules check the joined table (:mod:`rtglint.model.batches`), so
-    10^5 small objects do not make 10^5 sets of array views."""
+    (:mod:`rtglint.parse.small_lists`), cut out (``whole.part``) only when a rule asks for
+    this list's own table: most rules check the joined table (:mod:`rtglint.model.batches`),
+    so 10^5 small objects do not make 10^5 sets of array views."""
 
     whole: RowTable | PolygonList
     start: int
     stop: int
-    cut: Callable[[Any, int, int], Any]
 
 
 class _ListRows:
@@ -198,7 +196,7 @@ class _ListRows:
     def rows(self) -> Any:
         table = self.table
         if isinstance(table, RowCut):
-            table = table.cut(table.whole, table.start, table.stop)
+            table = table.whole.part(table.start, table.stop)
             object.__setattr__(self, "table", table)  # cut once; the section is otherwise as built
         return table
 

@@ -49,6 +49,12 @@ class RowTable:
         """Token index (0-based, within the row's line) of value ``k`` of ``row``."""
         return int(self.has_counter[row]) + k
 
+    def part(self, start: int, stop: int) -> RowTable:
+        """Rows ``start:stop`` as a table of their own (views, no copy)."""
+        return RowTable(values=self.values[start:stop], widths=self.widths[start:stop],
+                        has_counter=self.has_counter[start:stop], counters=self.counters[start:stop],
+                        lines=self.lines[start:stop], valid=self.valid[start:stop])
+
 
 @dataclass(frozen=True, slots=True, eq=False)
 class IndexGroup:
@@ -68,6 +74,13 @@ class IndexGroup:
     def rows_of_entries(self) -> np.ndarray:
         """For each flat entry, the polygon it belongs to."""
         return np.repeat(np.arange(len(self.present)), self.lengths())
+
+    def part(self, start: int, stop: int) -> IndexGroup:
+        """The group of polygons ``start:stop`` alone (offsets from 0 again)."""
+        offsets = self.start[start : stop + 1]
+        first = int(offsets[0])
+        return IndexGroup(index=self.index[first : int(offsets[-1])], start=offsets - first,
+                          present=self.present[start:stop])
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -102,6 +115,20 @@ class PolygonList:
 
     def group(self, letter: str) -> IndexGroup:
         return {"v": self.v, "n": self.n, "t": self.t}[letter]
+
+    def part(self, start: int, stop: int) -> PolygonList:
+        """Polygons ``start:stop`` as a list of their own (views, index groups rebased)."""
+        def rows(array: np.ndarray) -> np.ndarray:
+            return array[start:stop]
+
+        return PolygonList(
+            lines=rows(self.lines), valid=rows(self.valid), has_counter=rows(self.has_counter),
+            counters=rows(self.counters), num_verts=rows(self.num_verts), lead=rows(self.lead),
+            v=self.v.part(start, stop), n=self.n.part(start, stop), t=self.t.part(start, stop),
+            has_normal=rows(self.has_normal), normal=rows(self.normal), has_texture=rows(self.has_texture),
+            texture=rows(self.texture), color_tag=rows(self.color_tag), color=rows(self.color),
+            tail_order=rows(self.tail_order),
+        )
 
     def token_index(self, row: int, letter: str, k: int = -1) -> int:
         """Token index within the row's line of group ``letter``'s tag (k = -1) or its k-th

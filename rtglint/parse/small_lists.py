@@ -17,14 +17,14 @@ bad row is reported at its token. The result is the table each list would have g
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from rtglint.dialect import Dialect
 from rtglint.model.document import RowCut
-from rtglint.model.rows import IndexGroup, PolygonList, RowTable
+from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.rows import (
     SMALL,
     RowCheck,
@@ -128,9 +128,8 @@ class SmallLists:
         whole = replace(whole, lines=lines)
         self.joined.setdefault(kind.name, []).append((whole, lists, starts))
         bounds = starts.tolist()
-        cut: Callable[[Table, int, int], Table] = _cut_rows if kind.width else _cut_polygons
         for k, pending in enumerate(lists):
-            pending.table = RowCut(whole, bounds[k], bounds[k + 1], cut)
+            pending.table = RowCut(whole, bounds[k], bounds[k + 1])
 
     def _alone(self, kind: _Kind, pending: Pending) -> None:
         if kind.width:
@@ -140,27 +139,3 @@ class SmallLists:
             pending.table = decode_polygons([pending.piece], counters_on=kind.counters_on,
                                             check=pending.check)
 
-
-def _cut_rows(whole: Table, a: int, b: int) -> RowTable:
-    assert isinstance(whole, RowTable)
-    return RowTable(values=whole.values[a:b], widths=whole.widths[a:b], has_counter=whole.has_counter[a:b],
-                    counters=whole.counters[a:b], lines=whole.lines[a:b], valid=whole.valid[a:b])
-
-
-def _cut_group(group: IndexGroup, a: int, b: int) -> IndexGroup:
-    start = group.start[a : b + 1]
-    first = int(start[0])
-    return IndexGroup(index=group.index[first : int(start[-1])], start=start - first,
-                      present=group.present[a:b])
-
-
-def _cut_polygons(whole: Table, a: int, b: int) -> PolygonList:
-    assert isinstance(whole, PolygonList)
-    return PolygonList(
-        lines=whole.lines[a:b], valid=whole.valid[a:b], has_counter=whole.has_counter[a:b],
-        counters=whole.counters[a:b], num_verts=whole.num_verts[a:b], lead=whole.lead[a:b],
-        v=_cut_group(whole.v, a, b), n=_cut_group(whole.n, a, b), t=_cut_group(whole.t, a, b),
-        has_normal=whole.has_normal[a:b], normal=whole.normal[a:b], has_texture=whole.has_texture[a:b],
-        texture=whole.texture[a:b], color_tag=whole.color_tag[a:b], color=whole.color[a:b],
-        tail_order=whole.tail_order[a:b],
-    )
