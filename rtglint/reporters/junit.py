@@ -22,6 +22,7 @@ from typing import TextIO
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.fingerprints import portable_path
 from rtglint.registry import Severity
+from rtglint.reporters.concise import one_line
 
 _NOT_XML = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
@@ -37,7 +38,7 @@ def _position(diagnostic: Diagnostic) -> str:
 def _line(diagnostic: Diagnostic) -> str:
     return (
         f"{_position(diagnostic)}: {diagnostic.severity.value}: {diagnostic.code} "
-        f"{' '.join(diagnostic.message.splitlines())}"
+        f"{one_line(diagnostic.message)}"
     )
 
 
@@ -48,7 +49,7 @@ def _body(result: FileResult) -> str:
 
 
 def _headline(first: Diagnostic, more: int) -> str:
-    text = f"{first.code} {_position(first)} {' '.join(first.message.splitlines())}"
+    text = f"{first.code} {_position(first)} {one_line(first.message)}"
     return xml_text(text + (f" (and {more:,} more)" if more else ""))
 
 
