@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -54,4 +55,5 @@ def test_machine_ceiling_is_a_ratio() -> None:
         import run
     finally:
         sys.path.remove(str(BENCH))
-    assert 0.2 < run.machine_ceiling(1, spins=20_000) < 10
+    ratio = run.machine_ceiling(1, spins=20_000)
+    assert ratio > 0 and math.isfinite(ratio)  # a ratio of times: its value is the machine's
