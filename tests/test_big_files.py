@@ -162,6 +162,18 @@ def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.Mon
         assert one == two
 
 
+def test_this_process_takes_the_first_share_of_the_chunks() -> None:
+    from rtglint.parse import split
+
+    chunks = [(k * 10, k * 10 + 10) for k in range(10)]
+    assert split.first_for_child(chunks, 0.47) == 5  # chunk 4 ends at 50, past 47
+    assert split.first_for_child(chunks, 0.5) == 5
+    assert split.first_for_child(chunks, 0.0) == 1  # at least one chunk here
+    assert split.first_for_child(chunks, 1.0) == 9  # and at least one for the child
+    assert split.first_for_child(chunks[:1], 0.5) == 1  # one chunk: no child work
+    assert split.first_for_child([], 0.5) == 0
+
+
 def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
     import os

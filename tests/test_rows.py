@@ -64,6 +64,24 @@ def test_polygon_fast_path_equals_row_by_row(block: str, counters: bool, dialect
     assert not issues
 
 
+@pytest.mark.parametrize("row", [
+    "v 0 - 1 2", "v 0 + 1 2", "v -0 +1 2", "v 0 1 2-3", "v 0 1 --2", "v 0 1 99999999999999999999",
+    "v 0 1 2147483648", "v 0 1 -2147483648", "v 007 1 2", "3 v 0 1 2 n - 0 1", "v 0 1 2 t +"])
+def test_integer_polygons_decode_as_row_by_row(row: str) -> None:
+    """Polygons without N or C tails are read with the integer parser; a lone sign, a sign
+    inside a number or a value past 32 bits must not be read differently from the slow path."""
+    block = MAYA_POLYGONS[:400] + row + "\n" + MAYA_POLYGONS[400:800]
+    block = block[: block.rfind("\n") + 1]
+    check, issues = _check(block, "POLYGON", "POLYGON_ROW")
+    slow = rows._decode_polygons_slow([RowPiece(block, 3)], False, check)
+    fast = rows._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+    if issues:
+        assert fast is None  # the slow path reports the row
+    else:
+        assert fast is not None
+        _equal(fast, slow)
+
+
 def test_small_lists_take_the_row_by_row_path_with_the_same_result(monkeypatch: pytest.MonkeyPatch) -> None:
     block = MAYA_POLYGONS[:900]
     block = block[: block.rfind("\n") + 1]

@@ -201,6 +201,15 @@ def _fromstring(text: str | bytes) -> np.ndarray | None:
         return None
 
 
+def _fromstring_integers(text: bytes) -> np.ndarray | None:
+    """The integers of ``text`` (tokens of digits with an optional sign, checked by the
+    caller); a value beyond int64 comes back as its limit, which the caller rejects."""
+    try:
+        return np.fromstring(text, dtype=np.int64, sep=" ")
+    except ValueError:
+        return None
+
+
 def _invalid_number(source: SourceText, line: int, token: int, what: str) -> Issue:
     return Issue("RTG106", Finding(source.token_span(line, token), {"what": what}))
 
@@ -717,10 +726,15 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     if fractional[integral].any():
         return None
     cleaned = raw.translate(_TAGS_TO_SPACE)
-    numbers = _fromstring(cleaned)
+    if (seen[:, _NORMAL] | seen[:, _COLOR]).any():
+        numbers = _fromstring(cleaned)
+    else:  # integers only (checked above): the integer parser is four times as fast
+        if ((length == 1) & ((head == ord("+")) | (head == ord("-")))).any():
+            return None  # a lone sign, read as the sign of the next number (and a count short)
+        numbers = _fromstring_integers(cleaned)
     if numbers is None or numbers.size != int(number.sum()):
         return None
-    values = np.zeros(tokens.count)
+    values = np.zeros(tokens.count, dtype=numbers.dtype)
     values[number] = numbers
     if (np.abs(values[integral]) > INT32_MAX).any():
         return None  # RTG106, row by row

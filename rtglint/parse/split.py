@@ -1,9 +1,11 @@
 """Two processes decode one big list: the chunks of a list's rows in a file's bytes are
-shared out, even chunks to this process and odd ones to a child forked for the list, which
-reads the same memory map (nothing of the text is copied or sent) and sends back the
-chunk's arrays, raw, through a pipe. This process takes the results in chunk order, so the
-output is the same as one process's; a chunk the child could not decode in bulk (or any
-trouble in the child) is decoded here, row by row, where its problems are reported.
+shared out, the first :data:`SHARE` of them (by bytes) to this process and the rest to a
+child forked for the list, which reads the same memory map (nothing of the text is copied
+or sent). The child decodes its part without waiting, keeps the results, and sends their
+arrays back, raw, through a pipe when it is done; this process decodes its own part in the
+meantime and then takes the child's results, so the output is the same as one process's.
+A chunk the child could not decode in bulk (or any trouble in the child) is decoded here,
+row by row, where its problems are reported.
 
 Used only where it pays: a list of at least :data:`SPLIT_AT` bytes, ``os.fork`` available
 and this process running no other thread (forking a process with threads can leave a lock
@@ -28,6 +30,9 @@ from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.source import Buffer, read_range
 
 SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
+# This process's share of a list's bytes: a little under half, as it also takes the child's
+# results in and puts every chunk together.
+SHARE = 0.47
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
 _HEADER = struct.Struct("<qqq")  # newlines of the chunk, bytes of metadata, buffers (-1: no result)
 
@@ -105,18 +110,47 @@ def _receive(incoming: BinaryIO) -> tuple[int, Decoded | None]:
 
 
 # --- the two processes ----------------------------------------------------------------------
+def first_for_child(chunks: Sequence[tuple[int, int]], share: float | None = None) -> int:
+    """The index of the first chunk the child decodes: this process takes the chunks before
+    it, about ``share`` of the bytes (at least one chunk, and one is left to the child)."""
+    if len(chunks) < 2:
+        return len(chunks)
+    share = SHARE if share is None else share
+    start, stop = chunks[0][0], chunks[-1][1]
+    goal = start + share * (stop - start)
+    for k, (_, end) in enumerate(chunks[:-1]):
+        if end >= goal:
+            return k + 1
+    return len(chunks) - 1
+
+
 def _child(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Callable[[bytes], Decoded | None],
            write_end: int) -> None:
+    """Decode ``chunks`` one after the other, then send every result in order: the child
+    never waits for this process while it decodes."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends the child at once, quietly
+    done: list[tuple[int, Decoded | None]] = []
+    for start, end in chunks:
+        raw = read_range(data, start, end)
+        try:
+            result = decode(raw)
+        except Exception:  # the parent decodes the chunk itself (and reports the bug)
+            result = None
+        done.append((raw.count(b"\n"), result))
+        del raw, result
     with os.fdopen(write_end, "wb") as out:
-        for start, end in chunks[1::2]:
-            raw = read_range(data, start, end)
-            try:
-                result = decode(raw)
-            except Exception:  # the parent decodes the chunk itself (and reports the bug)
-                result = None
-            _send(out, raw.count(b"\n"), result)
-            del raw, result
+        for newlines, result in done:
+            _send(out, newlines, result)
+
+
+def _widen(pipe: int) -> None:
+    """Let the pipe hold up to 1 MiB (Linux), so results pass in fewer, larger steps."""
+    try:
+        import fcntl
+
+        fcntl.fcntl(pipe, getattr(fcntl, "F_SETPIPE_SZ", 1031), 1 << 20)
+    except (ImportError, OSError):
+        pass  # the default size works, a little slower
 
 
 def results(data: Buffer, chunks: Sequence[tuple[int, int]],
@@ -125,13 +159,15 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
     (None, the child's result with lines counted from the chunk's start, newlines). A chunk
     the child did not decode comes as its bytes. Close the iterator when done (``with
     contextlib.closing``): that reaps the child, or kills it if it is still running."""
+    first_child = first_for_child(chunks)
     read_end, write_end = os.pipe()
+    _widen(write_end)
     pid = os.fork()
     if pid == 0:  # the child: decode, send, and never return into the caller
         code = 0
         try:
             os.close(read_end)
-            _child(data, chunks, decode, write_end)
+            _child(data, chunks[first_child:], decode, write_end)
         except BaseException:
             code = 1
         finally:
@@ -143,7 +179,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
             alive = True
             for k, (start, end) in enumerate(chunks):
                 result = None
-                if k % 2 and alive:
+                if k >= first_child and alive:
                     try:
                         newlines, result = _receive(incoming)
                     except (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeError):
