@@ -157,43 +157,22 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
         return None
     import numpy as np  # big files only: a small run never imports it here
 
-    # Lines that start with an upper-case letter (tags) and are followed by hollow_at bytes
-    # or more before the next such line: (offset, line number, next offset, its line number).
-    gaps: list[np.ndarray] = []
-    last = np.zeros((1, 2), dtype=np.int64)  # the last tag line so far (its gap is open)
-    has_last = False
-    checkpoints: list[np.ndarray] = []
-    line = 1  # number of the first line of the chunk
-    carriage_returns = crlf = 0
-    position = 0
-    while position < size:
-        end = data.find(b"\n", min(position + PASS_CHUNK, size) - 1) + 1
-        raw = read_range(data, position, end)
-        if raw.translate(None, _PLAIN):
-            return None  # control bytes or bytes outside ASCII: reported the ordinary way
-        array = np.frombuffer(raw, dtype=np.uint8)
-        starts = np.flatnonzero(array == 10)
-        if b"\r" in raw:
-            carriage_returns += raw.count(b"\r")
-            crlf += int(np.count_nonzero(array[starts[starts > 0] - 1] == 13))
-        starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
-        starts[0] = 0
-        checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
-        upper = _upper_first(raw, array, starts)
-        tags = np.stack((starts[upper] + position, np.flatnonzero(upper) + line), axis=1)
-        if has_last:
-            tags = np.concatenate((last, tags))
-        if tags.shape[0]:
-            big = np.flatnonzero(tags[1:, 0] - tags[:-1, 0] >= hollow_at)
-            gaps.append(np.concatenate((tags[big], tags[big + 1]), axis=1))
-            last, has_last = tags[-1:].copy(), True
-        line += starts.size
-        position = end
+    passes = _passes(data, size)
+    if passes is None:
+        return None  # control bytes or bytes outside ASCII: reported the ordinary way
+    line = 1 + sum(part.lines for part in passes)
+    carriage_returns = sum(part.carriage_returns for part in passes)
+    crlf = sum(part.crlf for part in passes)
     if carriage_returns and (carriage_returns != crlf or crlf != line - 1):
         return None  # bare CR or mixed line ends: RTG005 the ordinary way
-    if has_last and size - int(last[0, 0]) >= hollow_at:  # the last tag's list runs to the end
-        gaps.append(np.array([[last[0, 0], last[0, 1], size, line]], dtype=np.int64))
-    hollows = _hollows(data, np.concatenate(gaps) if gaps else np.zeros((0, 4), np.int64), hollow_at)
+    # Lines that start with an upper-case letter (tags) and are followed by hollow_at bytes
+    # or more before the next such line: (offset, line number, next offset, its line number).
+    tags = np.concatenate([part.tags for part in passes])
+    big = np.flatnonzero(tags[1:, 0] - tags[:-1, 0] >= hollow_at)
+    gaps = [np.concatenate((tags[big], tags[big + 1]), axis=1)]
+    if tags.shape[0] and size - int(tags[-1, 0]) >= hollow_at:  # the last tag's list runs to the end
+        gaps.append(np.array([[tags[-1, 0], tags[-1, 1], size, line]], dtype=np.int64))
+    hollows = _hollows(data, np.concatenate(gaps), hollow_at)
     if not hollows:
         return None
     pieces: list[str] = []
@@ -210,8 +189,82 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     pieces.append(data[at:size].decode("latin-1"))
     release(data, 0, size)
     source = SourceText("".join(pieces), path, data=data, hollows=records,
-                        checkpoints=np.concatenate(checkpoints))
+                        checkpoints=np.concatenate([part.checkpoints for part in passes]))
     return DecodedText(source, [])
+
+
+@dataclass(slots=True)
+class _Pass:
+    """What the reading pass found in a range of a file's bytes that starts a line: the tag
+    lines (offset and line number of each), the start of every :data:`CHECKPOINT`-th line
+    of the file, the CRs, the CRs followed by LF, and the newlines."""
+
+    tags: np.ndarray
+    checkpoints: np.ndarray
+    carriage_returns: int
+    crlf: int
+    lines: int
+
+
+SPLIT_PASS_AT = 1 << 25  # files from 32 MiB on are read by two processes, half each
+
+
+def _passes(data: Buffer, size: int) -> list[_Pass] | None:
+    """The reading pass over the whole file (None: a byte that is not plain text). A big
+    file's second half is read by a forked child (:mod:`rtglint.forking`) meanwhile;
+    if the child fails, this process reads that half as well."""
+    from rtglint import forking
+
+    half = data.find(b"\n", size // 2) + 1 if size >= SPLIT_PASS_AT and forking.usable() else 0
+    if not 0 < half < size:
+        whole = _pass(data, 0, size, 1)
+        return None if whole is None else [whole]
+    with forking.Forked(lambda: _pass(data, half, size, 1 + _newlines(data, 0, half)) or False) as child:
+        first = _pass(data, 0, half, 1)
+        if first is None:
+            return None
+        second = child.result()
+    if second is None:  # the child failed
+        second = _pass(data, half, size, 1 + first.lines)
+    return [first, second] if second else None
+
+
+def _newlines(data: Buffer, start: int, stop: int) -> int:
+    count = 0
+    for position in range(start, stop, PASS_CHUNK):
+        count += data[position:min(position + PASS_CHUNK, stop)].count(b"\n")
+    return count
+
+
+def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
+    """The reading pass over ``data[start:stop]`` (line ``line`` starts at ``start``; the
+    range ends with a newline), :data:`PASS_CHUNK` bytes at a time."""
+    import numpy as np
+
+    tags: list[np.ndarray] = [np.zeros((0, 2), dtype=np.int64)]
+    checkpoints: list[np.ndarray] = []
+    carriage_returns = crlf = 0
+    first_line = line
+    position = start
+    while position < stop:
+        end = data.find(b"\n", min(position + PASS_CHUNK, stop) - 1) + 1
+        raw = read_range(data, position, end)
+        if raw.translate(None, _PLAIN):
+            return None
+        array = np.frombuffer(raw, dtype=np.uint8)
+        starts = np.flatnonzero(array == 10)
+        if b"\r" in raw:
+            carriage_returns += raw.count(b"\r")
+            crlf += int(np.count_nonzero(array[starts[starts > 0] - 1] == 13))
+        starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
+        starts[0] = 0
+        checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
+        upper = _upper_first(raw, array, starts)
+        tags.append(np.stack((starts[upper] + position, np.flatnonzero(upper) + line), axis=1))
+        line += starts.size
+        position = end
+    return _Pass(np.concatenate(tags), np.concatenate(checkpoints) if checkpoints else np.zeros(0, np.int64),
+                 carriage_returns, crlf, line - first_line)
 
 
 def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarray:

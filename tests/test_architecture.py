@@ -17,7 +17,7 @@ PACKAGE = ROOT / "rtglint"
 
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("source", ("rtglint", "rtglint.source", "rtglint.model.finding", "rtglint.reading",
-                "rtglint.collector")),
+                "rtglint.collector", "rtglint.forking")),
     ("grammar", ("rtglint.dialect", "rtglint.parse.grammars")),
     ("model", ("rtglint.model", "rtglint.parse")),
     ("rules", ("rtglint.registry", "rtglint.rules", "rtglint.resources", "rtglint.selection")),

@@ -99,6 +99,86 @@ def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
         assert _findings(tmp_path / name) == expected[name]
 
 
+def _read(path: Path) -> tuple[object, ...]:
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    decoded = reading.decode(data, str(path))
+    source = decoded.source
+    issues = [(issue.code, issue.finding.span) for issue in decoded.issues]
+    if source is None:
+        return None, issues
+    checkpoints = None if source._checkpoints is None else source._checkpoints.tolist()
+    return source.text, source.hollows, checkpoints, issues
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "stray_tag", "crlf", "mixed", "control"])
+def test_the_reading_pass_in_two_processes_reads_what_one_reads(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
+    variants = _variants(generate.maya(2000).replace("\r\n", "\n"))
+    variants["mixed"] = variants["crlf"][: len(variants["crlf"]) * 3 // 4].replace("\r\n", "\n") \
+        + variants["crlf"][len(variants["crlf"]) * 3 // 4 :]  # LF, then CRLF in the second half
+    clean = variants["clean"]
+    variants["control"] = clean[: len(clean) * 3 // 4] + "\x01" + clean[len(clean) * 3 // 4 :]
+    path = tmp_path / "big.rtg"
+    path.write_bytes(variants[name].encode("latin-1"))
+    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 1 << 60)
+    one = _read(path)
+    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+    from rtglint import forking
+
+    forks: list[int] = []
+    real = forking.Forked
+
+    def counted(work):  # type: ignore[no-untyped-def]
+        forks.append(1)
+        return real(work)
+
+    monkeypatch.setattr(forking, "Forked", counted)
+    assert _read(path) == one
+    assert forks, "the two-process pass was not taken"
+
+
+def test_a_reading_pass_child_that_fails_leaves_its_half_to_this_process(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None) -> None:
+    import os
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(generate.maya(2000).replace("\r\n", "\n").encode())
+    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 1 << 60)
+    one = _read(path)
+    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+    parent = os.getpid()
+    real = reading._newlines
+
+    def dying(*args: object) -> int:
+        if os.getpid() != parent:
+            os._exit(3)
+        return real(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(reading, "_newlines", dying)
+    assert _read(path) == one
+
+
+def test_forked_work_comes_back_or_comes_back_none() -> None:
+    import os
+
+    from rtglint import forking
+
+    with forking.Forked(lambda: (os.getpid(), np.arange(100_000))) as child:
+        pid, array = child.result()
+    assert pid != os.getpid() and np.array_equal(array, np.arange(100_000))
+
+    def broken() -> None:
+        raise RuntimeError("a bug in the child")
+
+    with forking.Forked(broken) as child:
+        assert child.result() is None
+    with forking.Forked(lambda: 1) as child:
+        pass  # never asked: leaving reaps it
+    with pytest.raises(ChildProcessError):
+        os.waitpid(child._pid, os.WNOHANG)
+
+
 def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresholds: None) -> None:
     from rtglint.dialect import Dialect, Profile
     from rtglint.parse.document import parse_document

@@ -19,6 +19,7 @@ from typing import TypeVar
 
 import numpy as np
 
+from rtglint import forking
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList, RowTable
@@ -132,7 +133,7 @@ def _decoded(pieces: Sequence[RowPiece], fast: Callable[[RowPiece], _Decoded | N
     with a second process (:mod:`rtglint.parse.split`)."""
     for piece in pieces:
         size = piece.stop - piece.start
-        if piece.data is not None and piece.end >= 0 and size >= split.SPLIT_AT and split.usable():
+        if piece.data is not None and piece.end >= 0 and size >= split.SPLIT_AT and forking.usable():
             yield from _decoded_in_two(piece, fast)
             continue
         for chunk in chunks([piece]):

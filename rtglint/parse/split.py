@@ -17,15 +17,13 @@ away (its next write fails).
 from __future__ import annotations
 
 import os
-import pickle
 import signal
-import struct
-import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, BinaryIO
 
 import numpy as np
 
+from rtglint import forking
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.source import Buffer, read_range
 
@@ -34,13 +32,8 @@ SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
 # results in and puts every chunk together.
 SHARE = 0.47
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
-_HEADER = struct.Struct("<qqq")  # newlines of the chunk, bytes of metadata, buffers (-1: no result)
 
 Decoded = RowTable | PolygonList
-
-
-def usable() -> bool:
-    return hasattr(os, "fork") and threading.active_count() == 1
 
 
 def bounds(data: Buffer, start: int, stop: int, size: int) -> list[tuple[int, int]]:
@@ -74,39 +67,12 @@ def _unpack(packed: Any) -> Any:
 
 
 def _send(out: BinaryIO, newlines: int, result: Decoded | None) -> None:
-    if result is None:
-        out.write(_HEADER.pack(newlines, 0, -1))
-        return
-    buffers: list[pickle.PickleBuffer] = []
-    meta = pickle.dumps(_pack(result), protocol=5, buffer_callback=buffers.append)
-    views = [buffer.raw() for buffer in buffers]
-    out.write(_HEADER.pack(newlines, len(meta), len(views)))
-    out.write(struct.pack(f"<{len(views)}q", *(view.nbytes for view in views)))
-    out.write(meta)
-    for view in views:
-        out.write(view)
-
-
-def _read_exactly(incoming: BinaryIO, size: int) -> bytearray:
-    buffer = bytearray(size)
-    view = memoryview(buffer)
-    done = 0
-    while done < size:
-        count = incoming.readinto(view[done:])
-        if not count:
-            raise EOFError("the decoding child ended early")
-        done += count
-    return buffer
+    forking.write_value(out, (newlines, None if result is None else _pack(result)))
 
 
 def _receive(incoming: BinaryIO) -> tuple[int, Decoded | None]:
-    newlines, meta_size, count = _HEADER.unpack(_read_exactly(incoming, _HEADER.size))
-    if count < 0:
-        return newlines, None
-    sizes = struct.unpack(f"<{count}q", _read_exactly(incoming, 8 * count)) if count else ()
-    meta = _read_exactly(incoming, meta_size)
-    buffers = [_read_exactly(incoming, size) for size in sizes]
-    return newlines, _unpack(pickle.loads(meta, buffers=buffers))
+    newlines, packed = forking.read_value(incoming)
+    return newlines, None if packed is None else _unpack(packed)
 
 
 # --- the two processes ----------------------------------------------------------------------
@@ -143,16 +109,6 @@ def _child(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Callable[[by
             _send(out, newlines, result)
 
 
-def _widen(pipe: int) -> None:
-    """Let the pipe hold up to 1 MiB (Linux), so results pass in fewer, larger steps."""
-    try:
-        import fcntl
-
-        fcntl.fcntl(pipe, getattr(fcntl, "F_SETPIPE_SZ", 1031), 1 << 20)
-    except (ImportError, OSError):
-        pass  # the default size works, a little slower
-
-
 def results(data: Buffer, chunks: Sequence[tuple[int, int]],
             decode: Callable[[bytes], Decoded | None]) -> Iterator[tuple[bytes | None, Decoded | None, int]]:
     """For each chunk in order: (its bytes, None, newlines) for this process to decode, or
@@ -161,7 +117,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
     contextlib.closing``): that reaps the child, or kills it if it is still running."""
     first_child = first_for_child(chunks)
     read_end, write_end = os.pipe()
-    _widen(write_end)
+    forking.widen(write_end)
     pid = os.fork()
     if pid == 0:  # the child: decode, send, and never return into the caller
         code = 0
@@ -182,7 +138,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
                 if k >= first_child and alive:
                     try:
                         newlines, result = _receive(incoming)
-                    except (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeError):
+                    except forking.LOST:
                         alive = False  # the child died: this process decodes the rest
                 if result is not None:
                     yield None, result, newlines
@@ -197,3 +153,4 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
             except ProcessLookupError:
                 pass
         os.waitpid(pid, 0)
+

@@ -114,13 +114,32 @@ def _repeats(index: np.ndarray, lengths: np.ndarray) -> np.ndarray:
 
 
 def _lengths(values: np.ndarray) -> np.ndarray:
-    """The length of each row of ``values`` (n × 3), :data:`_CHUNK` rows at a time (the
-    squares of a million-row list at once would be its size again)."""
+    """The length of each row of ``values`` (n × k), :data:`_CHUNK` rows at a time (the
+    squares of a million-row list at once would be its size again). The squares are added
+    column by column, left to right: the same sums, to the bit, as ``sum(axis=1)`` of so
+    few columns, without its slow reduction over short rows."""
     out = np.empty(values.shape[0], dtype=np.float64)
+    square = np.empty(min(values.shape[0], _CHUNK), dtype=np.float64)
     with np.errstate(invalid="ignore", over="ignore"):
         for a in range(0, values.shape[0], _CHUNK):
-            np.sqrt(np.square(values[a : a + _CHUNK]).sum(axis=1), out=out[a : a + _CHUNK])
+            part, total = values[a : a + _CHUNK], out[a : a + _CHUNK]
+            np.multiply(part[:, 0], part[:, 0], out=total)
+            for column in range(1, part.shape[1]):
+                term = square[: part.shape[0]]
+                np.multiply(part[:, column], part[:, column], out=term)
+                total += term
+            np.sqrt(total, out=total)
     return out
+
+
+def _off_unit(values: np.ndarray, length: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """The rows (indices) of finite, valid normals whose length is off 1 by more than the
+    tolerance. A NaN length is never off; only the few rows that are get the finite check."""
+    with np.errstate(invalid="ignore"):
+        off = np.flatnonzero(np.abs(length - 1.0) > NORMAL_TOLERANCE)
+    if not off.size:
+        return off
+    return off[np.asarray(valid)[off] & np.isfinite(values[off]).all(axis=1)]
 
 
 def _repeat_findings(doc: Document, batch: Batch[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
@@ -258,11 +277,8 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     for batch in row_batches(doc, "normal"):
         rows = batch.rows
         values = rows.values[:, :3]
-        finite = np.isfinite(values).all(axis=1)
         length = _lengths(values)
-        with np.errstate(invalid="ignore"):
-            bad = rows.valid & finite & (np.abs(length - 1.0) > NORMAL_TOLERANCE)
-        for obj, row, at in batch.locate(bad.nonzero()[0]):
+        for obj, row, at in batch.locate(_off_unit(values, length, rows.valid)):
             yield Finding(_row_values_span(doc, rows, at),
                           {"what": f"NORMAL row {row}", "object": _object_name(obj),
                            "length": _number(float(length[at]))},
@@ -272,12 +288,8 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         if not polygons.has_normal.any():
             continue
         values = polygons.normal
-        finite = np.isfinite(values).all(axis=1)
         length = _lengths(values)
-        with np.errstate(invalid="ignore"):
-            bad = (polygons.valid & polygons.has_normal & finite
-                   & (np.abs(length - 1.0) > NORMAL_TOLERANCE))
-        for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
+        for obj, row, at in polygon_batch.locate(_off_unit(values, length, polygons.valid & polygons.has_normal)):
             yield Finding(_polygon_tail_span(doc, polygons, at, "N"),
                           {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
                            "length": _number(float(length[at]))},
