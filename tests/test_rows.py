@@ -121,3 +121,13 @@ def test_polygon_tails_in_rtg20_are_rtg407_at_the_tail() -> None:
     table: PolygonList = decode_polygons([RowPiece(block, 1)], counters_on=False, check=check)
     assert table.valid.tolist() == [False, True]
     assert [(i.code, i.finding.span.line, i.finding.span.column) for i in issues] == [("RTG407", 1, 11)]
+
+
+@pytest.mark.parametrize("raw", [b"", b"\n", b"1 2 3\n", b"1 2 3", b"  1 2\r\n\r\n3\n\n", b"\t1\t 2 \n 3", b"1 2\n\n"])
+def test_tokens_per_line_counts_what_a_scan_finds(raw: bytes) -> None:
+    from rtglint.parse import bulk
+
+    lines = raw.split(b"\n")
+    if raw.endswith(b"\n") or not raw:  # no line after the last newline, none in nothing
+        lines.pop()
+    assert bulk.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]

@@ -76,6 +76,26 @@ def scan(raw: bytes) -> BlockTokens:
     return BlockTokens(data, starts, ends, line, rows, row_of, per_row, first)
 
 
+def tokens_per_line(raw: bytes) -> np.ndarray:
+    """How many white-space-separated tokens each line of ``raw`` holds (a last line without
+    its newline included), without finding where they are: cheaper than :func:`scan`."""
+    data = np.frombuffer(raw, dtype=np.uint8)
+    if data.size == 0:
+        return np.zeros(0, dtype=np.int32)
+    word = data > 32
+    start = np.empty_like(word)  # a token starts where a word byte follows a blank one
+    start[0] = word[0]
+    np.greater(word[1:], word[:-1], out=start[1:])
+    del word
+    newlines = np.flatnonzero(data == 10)
+    lines = np.empty(newlines.size + 1, dtype=np.int64)
+    lines[0] = 0
+    lines[1:] = newlines + 1
+    if lines[-1] == data.size:  # the text ends with a newline: no line after it
+        lines = lines[:-1]
+    return np.add.reduceat(start.view(np.uint8), lines, dtype=np.int32)
+
+
 def token_flags(block: BlockTokens, table: np.ndarray) -> np.ndarray:
     """For each token, whether any of its bytes is marked in ``table`` (a 256-entry bool)."""
     if not block.count:

@@ -409,6 +409,10 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
     raw = piece.raw()
     if raw.translate(None, _ALL_NUMERIC):  # a byte that no numeric row holds
         return None
+    if max_width == width or not counters_on:
+        full = _full_rows(piece, raw, max_width, dtype)
+        if full is not None:
+            return full
     tokens = bulk.scan(raw)
     per_row = tokens.per_row
     if per_row.size == 0:
@@ -427,10 +431,7 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
                                 or (np.abs(numbers[counter_tokens]) > INT32_MAX).any()):
         return None  # the row-by-row path reports it
     rows = per_row.size
-    if dtype is not np.float64:
-        narrow = numbers.astype(dtype)
-        if (np.isinf(narrow) == np.isinf(numbers)).all():
-            numbers = narrow  # else a value too large for float32: this chunk stays float64
+    numbers = _narrowed(numbers, dtype)
     counters = np.zeros(rows, dtype=np.int32)  # |counter| <= INT32_MAX, checked above
     counters[has_counter] = numbers[counter_tokens].astype(np.int32)
     if has_counter.any():
@@ -455,6 +456,40 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
 
 
 _ALL_NUMERIC = bytes(b for b in range(256) if _NUMERIC_BYTES[b])
+
+
+def _has_fraction_char(raw: bytes) -> bool:
+    return b"." in raw or b"e" in raw or b"E" in raw
+
+
+def _narrowed(numbers: np.ndarray, dtype: type[np.floating]) -> np.ndarray:
+    if dtype is np.float64:
+        return numbers
+    narrow = numbers.astype(dtype)
+    if (np.isinf(narrow) == np.isinf(numbers)).all():
+        return narrow
+    return numbers  # a value too large for float32: this chunk stays float64
+
+
+def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]) -> RowTable | None:
+    """The common block, every row ``width`` numbers and no counter, found from the
+    tokens per line alone (no token positions); None for any other block."""
+    per_line = bulk.tokens_per_line(raw)
+    filled = per_line > 0
+    if not filled.any() or int(per_line.max()) != width or int(per_line[filled].min()) != width:
+        return None
+    numbers = _fromstring(raw)
+    rows = int(np.count_nonzero(filled))
+    if numbers is None or numbers.size != rows * width:
+        return None
+    return RowTable(
+        values=_narrowed(numbers, dtype).reshape(rows, width),
+        widths=np.broadcast_to(np.int8(width), (rows,)),
+        has_counter=np.broadcast_to(np.False_, (rows,)),
+        counters=np.broadcast_to(np.int32(0), (rows,)),
+        lines=_line_numbers(piece.line, np.flatnonzero(filled)),
+        valid=np.broadcast_to(np.True_, (rows,)),
+    )
 
 
 # --- polygons -----------------------------------------------------------------------------------
@@ -722,10 +757,9 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     for tag, need in ((_NORMAL, 3), (_TEXTURE, 1), (_COLOR, 3)):
         if ((seen[:, tag] == 1) & (counts[:, tag] != need)).any():
             return None
-    fractional = bulk.token_flags(tokens, _FRACTION_BYTES)
     integral = number & (group != _NORMAL) & (group != _COLOR)
-    if fractional[integral].any():
-        return None
+    if _has_fraction_char(raw) and bulk.token_flags(tokens, _FRACTION_BYTES)[integral].any():
+        return None  # (a block without '.', 'e' or 'E' anywhere needs no look at each token)
     cleaned = raw.translate(_TAGS_TO_SPACE)
     if (seen[:, _NORMAL] | seen[:, _COLOR]).any():
         numbers = _fromstring(cleaned)
