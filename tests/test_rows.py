@@ -131,3 +131,59 @@ def test_tokens_per_line_counts_what_a_scan_finds(raw: bytes) -> None:
     if raw.endswith(b"\n") or not raw:  # no line after the last newline, none in nothing
         lines.pop()
     assert bulk.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]
+
+
+PLAIN_ROWS = [
+    "v 0 1 2", "3 v 0 1 2", "7 3 v 0 1 2", "1 2 3 v 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2", "v 0 1 2 t 0 1 2",
+    "v 0 1 2 t 0 1 2 n 0 1 2", "v 0 1 2 v 3", "n 0 1 2", "v", "v 0 1 n", "0 1 2", "v0 1 2", "vv 1 2",
+    "v 1 2n", "", "   \t", "v 0 1 2\r", "v 0 1 2147483648", "v 0 1 99999999999999999999", "v 00 01 2",
+    "\tv\t0 1 2 ", "v 0 1 2 n t 4", "2 v 0 1 2 n 0 1 2 t 0 1 2"]
+
+
+@pytest.mark.parametrize("counters", [False, True])
+@pytest.mark.parametrize("row", PLAIN_ROWS)
+@pytest.mark.parametrize("final_newline", [True, False])
+def test_plain_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, row: str,
+                                                       counters: bool, final_newline: bool) -> None:
+    """Blocks of digits and v/n/t only take the marker path; it must give what the token
+    path gives (or leave the block to it), and the row-by-row path agrees with both."""
+    lines = MAYA_POLYGONS.split("\n")
+    block = "\n".join(lines[:8] + [row] + lines[8:16] + [row]) + ("\n" if final_newline else "")
+    taken: list[bool] = []
+    real = rows._plain_polygons
+
+    def plain(*args):  # type: ignore[no-untyped-def]
+        result = real(*args)
+        taken.append(result is not None)
+        return result
+
+    monkeypatch.setattr(rows, "_plain_polygons", plain)
+    fast = rows._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    assert taken, "the plain path was not tried"
+    monkeypatch.setattr(rows, "_plain_polygons", lambda *args: None)
+    general = rows._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    check, issues = _check(block, "POLYGON", "POLYGON_ROW")
+    slow = rows._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    if general is None:
+        assert fast is None
+    else:
+        assert fast is not None
+        _equal(fast, general)
+        _equal(fast, slow)
+    if row in ("v 0 1 2", "3 v 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2", "", "v 0 1 2\r", "\tv\t0 1 2 "):
+        assert taken == [True]  # the common rows do not fall back
+
+
+@pytest.mark.parametrize("row", ["0 3 v 0 1 2n N 0.0 0.0 1.0", "0 3 v 0 1 2 N 0.0 0.0 1.0t", "0 3n v 0 1 2",
+                                 "0 3 v 0 1 2 N 0.0 0.0 1.0"])
+def test_a_tag_letter_glued_to_a_number_is_left_to_the_row_by_row_path(row: str) -> None:
+    """Regression: "2n" lost its letter in the bulk parse and passed as 2."""
+    block = "\n".join(PA_POLYGONS.split("\n")[:5] + [row] + PA_POLYGONS.split("\n")[5:])
+    check, issues = _check(block, "POLYGON", "POLYGON_ROW")
+    slow = rows._decode_polygons_slow([RowPiece(block, 3)], True, check)
+    fast = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG20)
+    if issues:
+        assert fast is None
+    else:
+        assert fast is not None
+        _equal(fast, slow)

@@ -713,6 +713,10 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     raw = piece.raw()
     if raw.translate(None, _ALL_POLYGON):
         return None
+    if not raw.translate(None, _PLAIN_POLYGON):
+        plain = _plain_polygons(piece, raw, counters_on)
+        if plain is not None:
+            return plain
     tokens = bulk.scan(raw)
     rows = int(tokens.per_row.size)
     if rows == 0:
@@ -729,6 +733,8 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
             return None
         kind[rgb] = _COLOR
     is_tag = kind >= 0
+    if len(raw) - len(raw.translate(None, _TAG_LETTERS)) != int(length[is_tag].sum()):
+        return None  # a tag letter inside a number ("2n"), which the parse below would drop
     if dialect is not Dialect.RTG18 and (is_tag & (kind >= _TEXTURE)).any():
         return None  # rtg18 tails in another dialect: RTG407, row by row
     # every other token is a number that must start like one
@@ -773,23 +779,116 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     values[number] = numbers
     if (np.abs(values[integral]) > INT32_MAX).any():
         return None  # RTG106, row by row
-    return _polygons_from_tokens(piece, tokens, group, values, seen, counts, counters_on)
+    return _polygons_from_tokens(piece, _Layout.of(tokens), group, values, seen, counts, counters_on, tokens)
 
 
-_TAGS_TO_SPACE = bytes.maketrans(b"vntNTCRGB", b"         ")
+_TAG_LETTERS = b"vntNTCRGB"
+_TAGS_TO_SPACE = bytes.maketrans(_TAG_LETTERS, b"         ")
+
+# --- plain polygon blocks: digits, blanks and the tags v, n and t, nothing else (Maya's rows) ---
+_PLAIN_POLYGON = b"0123456789vnt \t\r\n"
+_LINE_END = 9  # the marker kind of a line's end
+_MARKERS = ((b"\n", b" -9\n"), (b"v", b"-1"), (b"n", b"-2"), (b"t", b"-3"))  # _V, _N, _T, _LINE_END
+
+
+def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonList | None:
+    """A plain block in one integer parse and no look at single tokens: with no sign in the
+    block, each tag becomes a negative marker and each line end one more, and the numbers
+    between markers are the groups. None for anything the general path must look at (a
+    tag inside a word, a row without ``v``, tags out of order or twice, more than two
+    leading integers, a value past 32 bits, a row of tags alone)."""
+    data = np.frombuffer(raw, dtype=np.uint8)
+    size = data.size
+    if size == 0:
+        return None
+    letters = np.flatnonzero(data > 64)  # v, n and t are the only bytes above the digits
+    if letters.size:
+        before = data[np.maximum(letters - 1, 0)]
+        after = data[np.minimum(letters + 1, size - 1)]
+        if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
+            return None  # a tag inside a word
+    text = raw
+    for old, new in _MARKERS:
+        text = text.replace(old, new)
+    if data[-1] != 10:
+        text += b" -9"  # the last line ends too
+    values = _fromstring_integers(text)
+    if values is None:
+        return None
+    word = data > 32
+    tokens = int(word[0]) + int(np.count_nonzero(word[1:] > word[:-1]))
+    ends = int(np.count_nonzero(data == 10)) + (data[-1] != 10)
+    marks = np.flatnonzero(values < 0)
+    if values.size != tokens + ends or marks.size != letters.size + ends:
+        return None  # never expected: each token one value, each line end one marker
+    kind = -values[marks]
+    numbers = np.delete(values, marks)
+    if numbers.size == 0 or int(numbers.max()) > INT32_MAX:
+        return None  # RTG106 row by row (or no number at all)
+    before_mark = np.diff(marks, prepend=-1) - 1  # numbers just before each marker
+    opener = np.empty_like(kind)  # what the numbers before each marker follow
+    opener[0] = _LINE_END
+    opener[1:] = kind[:-1]
+    tag = kind != _LINE_END
+    # in each line the tags rise strictly (so none twice) and the first is v, after at most
+    # two integers; a line that is not blank has its v
+    follows_tag = opener != _LINE_END
+    if (follows_tag & (kind <= opener)).any():
+        return None
+    starts_line = ~follows_tag
+    if (starts_line & (before_mark > 2)).any():
+        return None
+    if (starts_line & ~tag & (before_mark > 0)).any() or (starts_line & tag & (kind != _V)).any():
+        return None  # integers without v, or a line that starts with n or t
+    line_of = np.cumsum(~tag) - ~tag  # the block line of each marker
+    has_row = starts_line & tag  # the v of each row
+    row_lines = line_of[has_row]
+    rows = int(row_lines.size)
+    row_of_mark = np.cumsum(has_row) - 1  # each marker's row (-1: a blank line before any)
+    group = np.where(follows_tag, opener, _LEAD)
+    seen = np.bincount(row_of_mark[tag] * 7 + kind[tag], minlength=rows * 7).reshape(rows, 7)
+    numbered = before_mark > 0
+    per_group = np.bincount(row_of_mark[numbered] * 7 + group[numbered], weights=before_mark[numbered],
+                            minlength=rows * 7).astype(np.int64).reshape(rows, 7)
+    per_row = per_group.sum(axis=1)
+    if (per_row == 0).any():
+        return None  # a row of tags alone: the token path places it
+    first = np.zeros(rows, dtype=np.int64)
+    np.cumsum(per_row[:-1], out=first[1:])
+    layout = _Layout(row_lines, np.repeat(np.arange(rows), per_row), first, int(numbers.size))
+    number_group = np.repeat(group, before_mark)
+    return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class _Layout:
+    """Where a block's rows are: the block line of each row, the row of each token, each
+    row's first token, and the number of tokens (those ``group`` and ``values`` describe)."""
+
+    lines: np.ndarray
+    row_of: np.ndarray
+    first: np.ndarray
+    count: int
+
+    @classmethod
+    def of(cls, tokens: bulk.BlockTokens) -> _Layout:
+        return cls(tokens.rows, tokens.row_of, tokens.first, tokens.count)
 
 
 def _polygons_from_tokens(
     piece: RowPiece,
-    tokens: bulk.BlockTokens,
+    layout: _Layout,
     group: np.ndarray,
     values: np.ndarray,
     seen: np.ndarray,
     counts: np.ndarray,
     counters_on: bool,
+    tokens: bulk.BlockTokens | None = None,
 ) -> PolygonList:
-    rows = int(tokens.per_row.size)
-    row_of = tokens.row_of
+    """The polygon list of a block from its tokens (``tokens``: needed only where a row has
+    a colour, to tell ``C`` from ``RGB`` and colour-before-texture)."""
+    rows = int(layout.lines.size)
+    row_of = layout.row_of
 
     def csr(kind: int) -> IndexGroup:
         mask = group == kind
@@ -810,7 +909,7 @@ def _polygons_from_tokens(
     lead_mask = group == _LEAD
     lead_values = np.zeros((rows, 2), dtype=np.int64)
     if lead_mask.any():
-        position = np.arange(tokens.count) - tokens.first[row_of]
+        position = np.arange(layout.count) - layout.first[row_of]
         lead_values[row_of[lead_mask], position[lead_mask]] = values[lead_mask].astype(np.int64)
     has_counter = (lead == 2) | ((lead == 1) & counters_on)
     counters = np.where(has_counter, lead_values[:, 0], 0).astype(np.int32)  # checked to fit
@@ -818,13 +917,15 @@ def _polygons_from_tokens(
                          np.where((lead == 1) & ~counters_on, lead_values[:, 0], NO_NUM_VERTS))
     texture = per_row(_TEXTURE, 1)[:, 0].astype(np.int64)
     colour_tag = np.zeros(rows, dtype=np.int8)
-    colour_tag[seen[:, _COLOR] == 1] = _colour_tags(tokens, group, row_of, rows)[seen[:, _COLOR] == 1]
     tail_order = np.zeros(rows, dtype=np.int8)
-    both = (seen[:, _COLOR] == 1) & (seen[:, _TEXTURE] == 1)
-    if both.any():
-        tail_order[both] = _colour_before_texture(tokens, group, row_of, rows)[both]
+    if (seen[:, _COLOR] == 1).any():
+        assert tokens is not None
+        colour_tag[seen[:, _COLOR] == 1] = _colour_tags(tokens, group, row_of, rows)[seen[:, _COLOR] == 1]
+        both = (seen[:, _COLOR] == 1) & (seen[:, _TEXTURE] == 1)
+        if both.any():
+            tail_order[both] = _colour_before_texture(tokens, group, row_of, rows)[both]
     return PolygonList(
-        lines=_line_numbers(piece.line, tokens.rows),
+        lines=_line_numbers(piece.line, layout.lines),
         valid=np.broadcast_to(np.True_, (rows,)),
         has_counter=_constant(has_counter),
         counters=_constant(counters),
