@@ -7,6 +7,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Issue
@@ -187,3 +189,28 @@ def test_a_tag_letter_glued_to_a_number_is_left_to_the_row_by_row_path(row: str)
     else:
         assert fast is not None
         _equal(fast, slow)
+
+
+_FLOATS = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(_FLOATS, min_size=1, max_size=60), st.integers(min_value=1, max_value=9),
+       st.sampled_from(["\n", "\r\n"]), st.sampled_from(["", "  ", "\t"]))
+def test_fixed_point_numbers_are_strtods_to_the_bit(values: list[float], decimals: int, end: str,
+                                                    indent: str) -> None:
+    rows_of_three = [values[k : k + 3] for k in range(0, len(values), 3)]
+    raw = "".join(indent + " ".join(f"{v:.{decimals}f}" for v in row) + end for row in rows_of_three).encode()
+    count = len(raw.split())
+    parsed = rows._fixed_point(raw, count)
+    assert parsed is not None
+    assert parsed.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.text(alphabet="0123456789.-+eE \n", min_size=1, max_size=80))
+def test_fixed_point_takes_only_what_strtod_reads_alike(text: str) -> None:
+    raw = (text + "\n").encode()
+    parsed = rows._fixed_point(raw, len(raw.split()))
+    if parsed is not None:
+        assert parsed.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()

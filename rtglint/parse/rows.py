@@ -471,6 +471,48 @@ def _narrowed(numbers: np.ndarray, dtype: type[np.floating]) -> np.ndarray:
     return numbers  # a value too large for float32: this chunk stays float64
 
 
+_POWERS_OF_TEN = tuple(10.0**k for k in range(16))  # exact in float64 up to 10**22
+
+
+def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
+    """The ``count`` numbers of ``raw`` when every one is written ``[-]digits.digits`` with
+    the same number ``k`` of decimals and no exponent (printf's ``%f``, as exporters write
+    them), read as integers with the point left out and divided by 10**k: for an integer
+    below 2**53 that division is correctly rounded, so each value is the one ``strtod``
+    gives, to the bit (negative zeros included). Twice as fast as the float parser; None
+    for any other block."""
+    if b"e" in raw or b"E" in raw or b"+" in raw or not raw.endswith(b"\n"):
+        return None
+    data = np.frombuffer(raw, dtype=np.uint8)
+    dots = np.flatnonzero(data == 46)
+    if dots.size != count or not count:
+        return None
+    after = data[dots[0] + 1 : dots[0] + 17]
+    blank = np.flatnonzero(after <= 32)
+    decimals = int(blank[0]) if blank.size else 0
+    if not 1 <= decimals < len(_POWERS_OF_TEN):
+        return None
+    # every point is followed by exactly `decimals` digits and then a blank: one point per
+    # token (as many points as tokens, each at the same place from its token's end)
+    if int(dots[-1]) + decimals + 1 >= data.size or not (data[dots + decimals + 1] <= 32).all():
+        return None
+    for k in range(1, decimals + 1):
+        if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
+            return None
+    integers = _fromstring_integers(raw.translate(None, b"."))
+    if integers is None or integers.size != count or int(np.abs(integers).max()) >= 1 << 53:
+        return None
+    values = integers / _POWERS_OF_TEN[decimals]
+    minus = raw.count(b"-")
+    if minus != int(np.count_nonzero(integers < 0)):  # a "-0.000000": each sign starts a token
+        signed = np.searchsorted(dots, np.flatnonzero(data == 45))  # whose point comes next
+        if int(signed[-1]) >= count:
+            return None  # a sign after the last point: not a number strtod reads
+        zero = signed[integers[signed] == 0]
+        values[zero] = -0.0
+    return values
+
+
 def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]) -> RowTable | None:
     """The common block, every row ``width`` numbers and no counter, found from the
     tokens per line alone (no token positions); None for any other block."""
@@ -478,8 +520,10 @@ def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]
     filled = per_line > 0
     if not filled.any() or int(per_line.max()) != width or int(per_line[filled].min()) != width:
         return None
-    numbers = _fromstring(raw)
     rows = int(np.count_nonzero(filled))
+    numbers = _fixed_point(raw, rows * width)
+    if numbers is None:
+        numbers = _fromstring(raw)
     if numbers is None or numbers.size != rows * width:
         return None
     return RowTable(
