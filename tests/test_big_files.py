@@ -242,16 +242,50 @@ def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.Mon
         assert one == two
 
 
-def test_this_process_takes_the_first_share_of_the_chunks() -> None:
+@pytest.mark.parametrize("slow", ["parent", "child"])
+def test_the_faster_process_takes_more_chunks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                              two_processes: None, slow: str) -> None:
+    """The two take chunks from either end until they meet: with one of them slowed down,
+    the other decodes most of the list, and the findings do not change."""
+    import os
+    import time
+    from contextlib import closing
+
     from rtglint.parse import split
 
-    chunks = [(k * 10, k * 10 + 10) for k in range(10)]
-    assert split.first_for_child(chunks, 0.47) == 5  # chunk 4 ends at 50, past 47
-    assert split.first_for_child(chunks, 0.5) == 5
-    assert split.first_for_child(chunks, 0.0) == 1  # at least one chunk here
-    assert split.first_for_child(chunks, 1.0) == 9  # and at least one for the child
-    assert split.first_for_child(chunks[:1], 0.5) == 1  # one chunk: no child work
-    assert split.first_for_child([], 0.5) == 0
+    path = tmp_path / "big.rtg"
+    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
+    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    expected = _findings(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    parent = os.getpid()
+    mine: list[int] = []
+    real = split.results
+
+    def counted(data, chunks, decode):  # type: ignore[no-untyped-def]
+        def slow_child(raw: bytes):  # type: ignore[no-untyped-def]
+            assert os.getpid() != parent
+            time.sleep(0.005)
+            return decode(raw)
+
+        here = 0
+        with closing(real(data, chunks, slow_child if slow == "child" else decode)) as got:
+            for item in got:
+                if item[0] is not None:  # a chunk for this process to decode
+                    here += 1
+                    if slow == "parent":
+                        time.sleep(0.005)
+                yield item
+        mine.extend((here, len(chunks)))
+
+    monkeypatch.setattr(split, "results", counted)
+    assert _findings(path) == expected
+    here, total = sum(mine[0::2]), sum(mine[1::2])
+    assert total > 20
+    if slow == "parent":
+        assert here < total / 2
+    else:
+        assert here > total / 2
 
 
 def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
@@ -268,15 +302,15 @@ def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
     parent = os.getpid()
     real_child = split._child
 
-    def failing(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+    def failing(data, chunks, decode, write_end, claims):  # type: ignore[no-untyped-def]
         def broken(raw: bytes) -> None:
             raise RuntimeError("a bug in the child")
-        real_child(data, chunks, broken, write_end)
+        real_child(data, chunks, broken, write_end, claims)
 
     monkeypatch.setattr(split, "_child", failing)
     assert _findings(path) == expected
 
-    def dying(data, chunks, decode, write_end):  # type: ignore[no-untyped-def]
+    def dying(data, chunks, decode, write_end, claims):  # type: ignore[no-untyped-def]
         assert os.getpid() != parent
         os._exit(3)
 
