@@ -254,13 +254,17 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
         array = np.frombuffer(raw, dtype=np.uint8)
         starts = np.flatnonzero(array == 10)
         if b"\r" in raw:
-            carriage_returns += raw.count(b"\r")
+            carriage_returns += int(np.count_nonzero(array == 13))
             crlf += int(np.count_nonzero(array[starts[starts > 0] - 1] == 13))
         starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
         starts[0] = 0
         checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
-        upper = _upper_first(raw, array, starts)
-        tags.append(np.stack((starts[upper] + position, np.flatnonzero(upper) + line), axis=1))
+        letters = np.flatnonzero(array > 64)
+        capitals = letters[array[letters] <= 90]  # A-Z
+        if capitals.size:  # only lines that hold a capital can start with one
+            candidates = np.unique(np.searchsorted(starts, capitals, side="right") - 1)
+            upper = candidates[_upper_first(raw, array, starts[candidates])]
+            tags.append(np.stack((starts[upper] + position, upper + line), axis=1))
         line += starts.size
         position = end
     return _Pass(np.concatenate(tags), np.concatenate(checkpoints) if checkpoints else np.zeros(0, np.int64),

@@ -108,7 +108,7 @@ def chunks(pieces: Sequence[RowPiece], size: int | None = None) -> Iterator[RowP
                 end = stop if cut < 0 else cut + 1
                 raw = read_range(data, start, end)
                 yield RowPiece("", line, False, 0, -1, raw)
-                line += raw.count(b"\n")
+                line += bulk.count_byte(raw, 10)
                 start = end
             continue
         if piece.bad or piece.stop - piece.start <= size:
@@ -503,7 +503,7 @@ def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
     if integers is None or integers.size != count or int(np.abs(integers).max()) >= 1 << 53:
         return None
     values = integers / _POWERS_OF_TEN[decimals]
-    minus = raw.count(b"-")
+    minus = int(np.count_nonzero(data == 45))
     if minus != int(np.count_nonzero(integers < 0)):  # a "-0.000000": each sign starts a token
         signed = np.searchsorted(dots, np.flatnonzero(data == 45))  # whose point comes next
         if int(signed[-1]) >= count:

@@ -28,6 +28,7 @@ import numpy as np
 
 from rtglint import forking
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
+from rtglint.parse import bulk
 from rtglint.source import Buffer, read_range
 
 SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
@@ -127,7 +128,7 @@ def _child(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Callable[[by
             result = decode(raw)
         except Exception:  # the parent decodes the chunk itself (and reports the bug)
             result = None
-        done.append((k, raw.count(b"\n"), result))
+        done.append((k, bulk.count_byte(raw, 10), result))
         del raw, result
     with os.fdopen(write_end, "wb") as out:
         for k, newlines, result in reversed(done):
@@ -173,7 +174,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
             while (k := claims.take(front=True, alive=alive)) is not None:
                 mine = k + 1
                 raw = read_range(data, *chunks[k])
-                yield raw, None, raw.count(b"\n")
+                yield raw, None, bulk.count_byte(raw, 10)
             child_alive = True
             for k in range(mine, len(chunks)):  # the child's, in order
                 result = None
@@ -188,7 +189,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
                     yield None, result, newlines
                     continue
                 raw = read_range(data, *chunks[k])
-                yield raw, None, raw.count(b"\n")
+                yield raw, None, bulk.count_byte(raw, 10)
         finished = True
     finally:
         if not reaped:
