@@ -113,33 +113,44 @@ def _repeats(index: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     return np.bincount(owner_sorted[1:][same], minlength=count)
 
 
-def _lengths(values: np.ndarray) -> np.ndarray:
-    """The length of each row of ``values`` (n × k), :data:`_CHUNK` rows at a time (the
-    squares of a million-row list at once would be its size again). The squares are added
-    column by column, left to right: the same sums, to the bit, as ``sum(axis=1)`` of so
-    few columns, without its slow reduction over short rows."""
-    out = np.empty(values.shape[0], dtype=np.float64)
-    square = np.empty(min(values.shape[0], _CHUNK), dtype=np.float64)
+# Squared lengths inside this band are within the tolerance beyond any doubt of rounding
+# (the band is narrowed by 1e-9, far more than the squares' rounding): only the rows
+# outside it get the exact test, on their length.
+_INSIDE = ((1 - NORMAL_TOLERANCE) ** 2 * (1 + 1e-9), (1 + NORMAL_TOLERANCE) ** 2 * (1 - 1e-9))
+
+
+def _off_unit(values: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows (indices) of finite, valid normals (n × 3) whose length is off 1 by more
+    than the tolerance, and those lengths, :data:`_CHUNK` rows at a time (the squares of a
+    million-row list at once would be its size again). The squares are added column by
+    column, left to right: the same sums, to the bit, as ``sum(axis=1)`` of so few columns,
+    without its slow reduction over short rows. A NaN length is never off."""
+    found: list[np.ndarray] = []
+    lengths: list[np.ndarray] = []
+    size = min(values.shape[0], _CHUNK)
+    total, square = np.empty(size, dtype=np.float64), np.empty(size, dtype=np.float64)
+    valid = np.asarray(valid)
     with np.errstate(invalid="ignore", over="ignore"):
         for a in range(0, values.shape[0], _CHUNK):
-            part, total = values[a : a + _CHUNK], out[a : a + _CHUNK]
-            np.multiply(part[:, 0], part[:, 0], out=total)
+            part = values[a : a + _CHUNK]
+            rows = part.shape[0]
+            np.multiply(part[:, 0], part[:, 0], out=total[:rows])
             for column in range(1, part.shape[1]):
-                term = square[: part.shape[0]]
-                np.multiply(part[:, column], part[:, column], out=term)
-                total += term
-            np.sqrt(total, out=total)
-    return out
-
-
-def _off_unit(values: np.ndarray, length: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """The rows (indices) of finite, valid normals whose length is off 1 by more than the
-    tolerance. A NaN length is never off; only the few rows that are get the finite check."""
-    with np.errstate(invalid="ignore"):
-        off = np.flatnonzero(np.abs(length - 1.0) > NORMAL_TOLERANCE)
-    if not off.size:
-        return off
-    return off[np.asarray(valid)[off] & np.isfinite(values[off]).all(axis=1)]
+                np.multiply(part[:, column], part[:, column], out=square[:rows])
+                total[:rows] += square[:rows]
+            sums = total[:rows]
+            outside = np.flatnonzero((sums < _INSIDE[0]) | (sums > _INSIDE[1]))
+            if not outside.size:
+                continue
+            length = np.sqrt(sums[outside])
+            off = np.abs(length - 1.0) > NORMAL_TOLERANCE
+            outside, length = outside[off], length[off]
+            keep = valid[a + outside] & np.isfinite(part[outside]).all(axis=1)
+            found.append(a + outside[keep])
+            lengths.append(length[keep])
+    if not found:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.float64)
+    return np.concatenate(found), np.concatenate(lengths)
 
 
 def _repeat_findings(doc: Document, batch: Batch[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
@@ -276,23 +287,23 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     """
     for batch in row_batches(doc, "normal"):
         rows = batch.rows
-        values = rows.values[:, :3]
-        length = _lengths(values)
-        for obj, row, at in batch.locate(_off_unit(values, length, rows.valid)):
+        found, lengths = _off_unit(rows.values[:, :3], rows.valid)
+        length_of = dict(zip(found.tolist(), lengths.tolist(), strict=True))
+        for obj, row, at in batch.locate(found):
             yield Finding(_row_values_span(doc, rows, at),
                           {"what": f"NORMAL row {row}", "object": _object_name(obj),
-                           "length": _number(float(length[at]))},
+                           "length": _number(length_of[at])},
                           pointer=pointer("objects", obj.index, "normals", row))
     for polygon_batch in polygon_batches(doc):
         polygons = polygon_batch.rows
         if not polygons.has_normal.any():
             continue
-        values = polygons.normal
-        length = _lengths(values)
-        for obj, row, at in polygon_batch.locate(_off_unit(values, length, polygons.valid & polygons.has_normal)):
+        found, lengths = _off_unit(polygons.normal, polygons.valid & polygons.has_normal)
+        length_of = dict(zip(found.tolist(), lengths.tolist(), strict=True))
+        for obj, row, at in polygon_batch.locate(found):
             yield Finding(_polygon_tail_span(doc, polygons, at, "N"),
                           {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
-                           "length": _number(float(length[at]))},
+                           "length": _number(length_of[at])},
                           pointer=pointer("objects", obj.index, "polygons", row))
 
 
