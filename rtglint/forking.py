@@ -13,7 +13,7 @@ import pickle
 import signal
 import struct
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any, BinaryIO
 
 _HEADER = struct.Struct("<qq")  # bytes of the pickle, buffers after it
@@ -123,3 +123,123 @@ class Forked:
             self._incoming.close()
             self._incoming = None
         self._reap()
+
+
+# --- work shared out item by item -------------------------------------------------------------
+_PAIR = struct.Struct("<qq")  # the first and the last item nobody has taken yet
+
+
+class _Claims:
+    """Which items are taken: this process takes them from the front, the child from the
+    back, under a lock in memory they share, until the two meet. Each does as many as its
+    speed allows (the other core may be busy), and neither waits for the other."""
+
+    def __init__(self, count: int) -> None:
+        import mmap
+        import multiprocessing
+
+        self._shared = mmap.mmap(-1, _PAIR.size)
+        _PAIR.pack_into(self._shared, 0, 0, count - 1)
+        self._lock = multiprocessing.get_context("fork").Lock()
+
+    def take(self, front: bool, alive: Callable[[], bool] | None = None) -> int | None:
+        """The next item from the front (this process) or the back (the child), or None
+        when none is left. ``alive`` (this process): whether the child still runs, asked
+        while the lock is slow to come, so that a child that died holding it is seen."""
+        while not self._lock.acquire(timeout=0.2):
+            if alive is not None and not alive():
+                return self._take(front)  # it holds nothing any more: nobody else takes
+        try:
+            return self._take(front)
+        finally:
+            self._lock.release()
+
+    def _take(self, front: bool) -> int | None:
+        first, last = _PAIR.unpack_from(self._shared, 0)
+        if first > last:
+            return None
+        if front:
+            _PAIR.pack_into(self._shared, 0, first + 1, last)
+            return first
+        _PAIR.pack_into(self._shared, 0, first, last - 1)
+        return last
+
+
+def run_there(there: Callable[[int], Any], k: int) -> Any:
+    """Item ``k`` done in the child; None (this process does it) if it fails."""
+    try:
+        return there(k)
+    except Exception:  # this process does the item itself (and reports what is wrong)
+        return None
+
+
+def _child(count_claims: _Claims, there: Callable[[int], Any], write_end: int) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends the child at once, quietly
+    done: list[tuple[int, Any]] = []
+    while (k := count_claims.take(front=False)) is not None:
+        done.append((k, run_there(there, k)))
+    with os.fdopen(write_end, "wb") as out:
+        for k, value in reversed(done):
+            write_value(out, (k, value))
+
+
+def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
+    """Items ``0 … count-1`` shared out with a forked child: in order of ``k``, (k, None)
+    for each item this process must do itself (as the iteration reaches it), and (k, the
+    value ``there(k)`` returned in the child) for the others. The child takes items from
+    the back and keeps its values until the two meet, then sends them; an item it failed
+    (``there`` raised or returned None), or all the rest if it dies, comes as (k, None).
+    Close the iterator when done (``with contextlib.closing``): that reaps the child, or
+    kills it if it is still running. Only where :func:`usable` says so."""
+    if count <= 0:
+        return
+    claims = _Claims(count)
+    read_end, write_end = os.pipe()
+    widen(write_end)
+    pid = os.fork()
+    if pid == 0:  # the child: work, send, and never return into the caller
+        code = 0
+        try:
+            os.close(read_end)
+            _child(claims, there, write_end)
+        except BaseException:
+            code = 1
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    reaped = False
+
+    def alive() -> bool:
+        nonlocal reaped
+        if not reaped and os.waitpid(pid, os.WNOHANG)[0] == 0:
+            return True
+        reaped = True
+        return False
+
+    finished = False
+    try:
+        with os.fdopen(read_end, "rb") as incoming:
+            mine = 0
+            while (k := claims.take(front=True, alive=alive)) is not None:
+                mine = k + 1
+                yield k, None
+            child_alive = True
+            for k in range(mine, count):  # the child's, in order
+                value = None
+                if child_alive:
+                    try:
+                        got, value = read_value(incoming)
+                        if got != k:
+                            raise EOFError("the child sent its items out of order")
+                    except LOST:
+                        child_alive, value = False, None  # it died: this process does the rest
+                yield k, value
+        finished = True
+    finally:
+        if not reaped:
+            if not finished:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+            os.waitpid(pid, 0)

@@ -300,28 +300,27 @@ def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
     expected = _findings(path)
     monkeypatch.setattr(split, "SPLIT_AT", 4096)
     parent = os.getpid()
-    real_child = split._child
+    real_there = split._decode_there
 
-    def failing(data, chunks, decode, write_end, claims):  # type: ignore[no-untyped-def]
-        def broken(raw: bytes) -> None:
+    def failing(*args):  # type: ignore[no-untyped-def]
+        if os.getpid() != parent:
             raise RuntimeError("a bug in the child")
-        real_child(data, chunks, broken, write_end, claims)
+        return real_there(*args)
 
-    monkeypatch.setattr(split, "_child", failing)
+    monkeypatch.setattr(split, "_decode_there", failing)
     assert _findings(path) == expected
 
-    def dying(data, chunks, decode, write_end, claims):  # type: ignore[no-untyped-def]
+    def dying(*args):  # type: ignore[no-untyped-def]
         assert os.getpid() != parent
         os._exit(3)
 
-    monkeypatch.setattr(split, "_child", dying)
+    monkeypatch.setattr(split, "_decode_there", dying)
     assert _findings(path) == expected
 
 
 def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
     import os
 
-    from rtglint.parse import split
 
     path = tmp_path / "big.rtg"
     path.write_bytes(generate.maya(2000).replace("\r\n", "\n").encode())
@@ -335,16 +334,18 @@ def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
         return pid
 
     monkeypatch.setattr(os, "fork", fork)
-    real_receive = split._receive
+    from rtglint import forking
+
+    real_read = forking.read_value
     seen = [0]
 
     def interrupted(incoming):  # type: ignore[no-untyped-def]
         seen[0] += 1
         if seen[0] == 2:
             raise KeyboardInterrupt
-        return real_receive(incoming)
+        return real_read(incoming)
 
-    monkeypatch.setattr(split, "_receive", interrupted)
+    monkeypatch.setattr(forking, "read_value", interrupted)
     with pytest.raises(KeyboardInterrupt):
         _findings(path)
     assert children
