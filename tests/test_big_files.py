@@ -381,3 +381,68 @@ def test_many_tag_lines_go_the_ordinary_way(tmp_path: Path, monkeypatch: pytest.
         source = reading.decode(reading.load(handle, path.stat().st_size), str(path)).source
     assert source is not None and len(source.hollows) == 1
     assert _findings(path) == expected
+
+
+def _many_objects(name: str) -> str:
+    text = generate.maya(12000, objects=12).replace("\r\n", "\n")
+    lines = text.split("\n")
+    vertex = [i for i, line in enumerate(lines) if line.startswith("VERTEX")]
+    polygon = [i for i, line in enumerate(lines) if line == "POLYGON"]
+    if name == "findings":
+        lines[vertex[3] + 40] = "  0.1 nan 0.3"
+        lines[vertex[9] + 41] = "  1e39 0.0 0.0"
+        lines[polygon[5] + 30] = "v 0 1 999999 2 n 0 1 2 3 t 0 1 2 3"
+    if name == "bad_rows":
+        lines[vertex[2] + 60] = "  0.1 0.2 zz"
+        lines[polygon[10] + 7] = "v 0 1 2n 3 n 0 1 2 3 t 0 1 2 3"
+    return "\n".join(lines)
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_rows"])
+def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
+    from rtglint import forking
+    from rtglint.parse import shared_lists
+
+    path = tmp_path / "many.rtg"
+    path.write_bytes(_many_objects(name).encode())
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
+    one = _findings(path)
+    assert (name == "clean") == (not one)
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    shares: list[int] = []
+    real = forking.share
+
+    def counted(count, there):  # type: ignore[no-untyped-def]
+        shares.append(count)
+        return real(count, there)
+
+    monkeypatch.setattr(forking, "share", counted)
+    assert _findings(path) == one
+    assert shares and max(shares) >= 12, "the lists were not shared"
+
+
+def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                small_thresholds: None) -> None:
+    import os
+
+    from rtglint.parse import shared_lists
+
+    path = tmp_path / "many.rtg"
+    path.write_bytes(_many_objects("bad_rows").encode())
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
+    one = _findings(path)
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    parent = os.getpid()
+    real = shared_lists._there
+    calls = [0]
+
+    def flaky(deferred):  # type: ignore[no-untyped-def]
+        assert os.getpid() != parent
+        calls[0] += 1
+        if calls[0] % 2:
+            raise RuntimeError("a bug in the child")
+        return real(deferred)
+
+    monkeypatch.setattr(shared_lists, "_there", flaky)
+    assert _findings(path) == one

@@ -214,3 +214,14 @@ def test_fixed_point_takes_only_what_strtod_reads_alike(text: str) -> None:
     parsed = rows._fixed_point(raw, len(raw.split()))
     if parsed is not None:
         assert parsed.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()
+
+
+def test_a_value_too_large_for_float32_keeps_its_block_float64_without_a_warning() -> None:
+    """Regression: the narrowing cast printed 'RuntimeWarning: overflow' on stderr."""
+    import warnings
+
+    block = "".join(f"  {i}.5 0.0 1.0\n" for i in range(100)) + "  1e39 0.0 0.0\n"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        table = rows._decode_block(RowPiece(block, 1), 3, 3, False, np.float32)
+    assert table is not None and table.values.dtype == np.float64 and table.values[100, 0] == 1e39

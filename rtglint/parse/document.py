@@ -5,7 +5,7 @@ this module. Tokens become model records with spans; bulk row tokens are decoded
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -44,10 +44,12 @@ from rtglint.model.document import (
 )
 from rtglint.model.finding import Finding, Issue, pointer
 from rtglint.model.rows import PolygonList, RowTable
+from rtglint.parse import split
 from rtglint.parse.blocks import BLOCK, ListText, ObjectText, UsesText
 from rtglint.parse.grammars import row_pattern
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_polygons, decode_rows
+from rtglint.parse.shared_lists import Deferred, SharedLists, size_of
 from rtglint.parse.small_lists import Pending, SmallLists, gatherable
 from rtglint.source import SourceText, Span
 
@@ -74,8 +76,8 @@ class _ObjectParts:
     """An object section whose small lists are decoded with the document's others
     (:mod:`rtglint.parse.small_lists`): built once their tables are there."""
 
-    lists: dict[str, tuple[Word, Word | None, RowTable | Pending]]
-    polygon: tuple[Word, PolygonList | Pending] | None
+    lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]]
+    polygon: tuple[Word, PolygonList | Pending | Deferred] | None
     start: Word
     name: Word | None
     counters: tuple[ObjectCounter, ...]
@@ -105,7 +107,7 @@ class _ObjectParts:
 
 
 def _table(table: object, kind: type[T]) -> T | RowCut:
-    found = table.table if isinstance(table, Pending) else table
+    found = table.table if isinstance(table, (Pending, Deferred)) else table
     assert isinstance(found, (kind, RowCut))
     return found
 
@@ -126,6 +128,7 @@ class _Builder:
         self.hierarchy_lists: list[HierarchyList] = []
         self.objects: list[_ObjectParts] = []  # sections waiting for their small lists
         self.small = SmallLists(dialect)
+        self.shared = SharedLists()
         self.checks: dict[tuple[str, str], RowCheck] = {}
         self.texture_tables: list[TextureTable] = []
         self.animation_lists: list[AnimationList] = []
@@ -216,6 +219,7 @@ class _Builder:
                     for text in self.result.blocks.pop(section.start_pos or 0):  # done with it after
                         self.object_text(text)
         self.small.decode()
+        self.shared.decode()
         objects = tuple(parts.build() for parts in self.objects)
         derived: dict[str, object] = {
             f"joined:{name}": tuple((whole, tuple(objects[p.owner] for p in lists), starts)
@@ -383,8 +387,8 @@ class _Builder:
         """An object section from its words and rows (read whole or token by token)."""
         index = len(self.objects)
         path = pointer("objects", index)
-        lists: dict[str, tuple[Word, Word | None, RowTable | Pending]] = {}
-        polygon: tuple[Word, PolygonList | Pending] | None = None
+        lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]] = {}
+        polygon: tuple[Word, PolygonList | Pending | Deferred] | None = None
         counters_on = self.flag_on("SHOW_INDEX_COUNTERS")
         for listed in text.lists:
             kind, tag, pieces = listed.kind, listed.tag, listed.pieces
@@ -394,7 +398,7 @@ class _Builder:
                     continue
                 check = self.row_check(kind, tag.text)
                 polygon = (tag, self.small.polygons(pieces[0], counters_on, check, index) if gatherable(pieces)
-                           else decode_polygons(pieces, counters_on=counters_on, check=check))
+                           else self.big_list(pieces, check, 0, 0, counters_on))
                 continue
             if kind in lists:
                 self.duplicate_list(tag, lists[kind][0], path)
@@ -404,7 +408,7 @@ class _Builder:
             check = self.row_check(kind, tag.text)
             table = (self.small.rows(kind.removesuffix("_list"), pieces[0], width, max_width, counters_on, check,
                                      index) if gatherable(pieces)
-                     else decode_rows(pieces, width, counters_on=counters_on, check=check, max_width=max_width))
+                     else self.big_list(pieces, check, width, max_width, counters_on))
             lists[kind] = (tag, listed.space, table)
         uses = None
         if text.uses is not None:
@@ -421,6 +425,17 @@ class _Builder:
             pointer=path,
             index=index,
         ))
+
+    def big_list(self, pieces: Sequence[RowPiece], check: RowCheck, width: int, max_width: int,
+                 counters_on: bool) -> RowTable | PolygonList | Deferred:
+        """A list that is not small: decoded now if it is big enough to be split on its own,
+        else left to :class:`SharedLists` (``width`` 0: POLYGON)."""
+        size = size_of(pieces, check)
+        if size < split.SPLIT_AT:
+            return self.shared.add(pieces, check, width, max_width, counters_on, size)
+        if width:
+            return decode_rows(pieces, width, counters_on=counters_on, check=check, max_width=max_width)
+        return decode_polygons(pieces, counters_on=counters_on, check=check)
 
     def row_check(self, kind: str, tag: str) -> RowCheck:
         """What the rows of a ``kind`` list must look like (one per kind and tag: the same

@@ -465,7 +465,8 @@ def _has_fraction_char(raw: bytes) -> bool:
 def _narrowed(numbers: np.ndarray, dtype: type[np.floating]) -> np.ndarray:
     if dtype is np.float64:
         return numbers
-    narrow = numbers.astype(dtype)
+    with np.errstate(over="ignore"):  # a value float32 cannot hold: found below
+        narrow = numbers.astype(dtype)
     if (np.isinf(narrow) == np.isinf(numbers)).all():
         return narrow
     return numbers  # a value too large for float32: this chunk stays float64

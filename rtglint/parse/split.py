@@ -46,23 +46,25 @@ def bounds(data: Buffer, start: int, stop: int, size: int) -> list[tuple[int, in
     return out
 
 
-# --- arrays through the pipe ----------------------------------------------------------------
-def _pack(value: Any) -> Any:
+# --- tables through the pipe ----------------------------------------------------------------
+def pack(value: Any) -> Any:
+    """A decoded table as plain arrays (a broadcast one as its one row and shape), ready to
+    be pickled with its buffers out of band (:func:`rtglint.forking.write_value`)."""
     if isinstance(value, np.ndarray):
         if value.ndim and value.shape[0] and value.strides[0] == 0:
             return ("constant", value[:1].copy(), value.shape)
         return ("array", np.ascontiguousarray(value))
     name = type(value).__name__
-    return ("object", name, {field: _pack(getattr(value, field)) for field in _TYPES[name].__slots__})
+    return ("object", name, {field: pack(getattr(value, field)) for field in _TYPES[name].__slots__})
 
 
-def _unpack(packed: Any) -> Any:
+def unpack(packed: Any) -> Any:
     kind = packed[0]
     if kind == "constant":
         return np.broadcast_to(packed[1], packed[2])
     if kind == "array":
         return packed[1]
-    return _TYPES[packed[1]](**{field: _unpack(value) for field, value in packed[2].items()})
+    return _TYPES[packed[1]](**{field: unpack(value) for field, value in packed[2].items()})
 
 
 # --- the two processes ----------------------------------------------------------------------
@@ -71,7 +73,7 @@ def _decode_there(data: Buffer, chunk: tuple[int, int],
     """Chunk ``chunk`` decoded in the child: (its newlines, the packed result), or None."""
     raw = read_range(data, *chunk)
     result = decode(raw)
-    return None if result is None else (bulk.count_byte(raw, 10), _pack(result))
+    return None if result is None else (bulk.count_byte(raw, 10), pack(result))
 
 
 def results(data: Buffer, chunks: Sequence[tuple[int, int]],
@@ -84,7 +86,7 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
         for k, value in shared:
             if value is not None:
                 newlines, packed = value
-                yield None, _unpack(packed), newlines
+                yield None, unpack(packed), newlines
                 continue
             raw = read_range(data, *chunks[k])
             yield raw, None, bulk.count_byte(raw, 10)

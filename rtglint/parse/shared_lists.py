@@ -1,0 +1,90 @@
+"""The mid-size lists of a document, decoded by two processes.
+
+A file of many objects has many lists, each too small to be split on its own (a list of
+:data:`rtglint.parse.split.SPLIT_AT` bytes or more is, chunk by chunk), yet together they
+are most of the file. The builder hands every list that is not small
+(:mod:`rtglint.parse.small_lists`) and not big to :class:`SharedLists`. When they add up to
+:data:`SHARE_AT` bytes or more they are shared out list by list with a forked child
+(:func:`rtglint.forking.share`). The child decodes a list with the same decoder, its
+problems collected instead of reported, and sends back the table and the problems; this
+process reports them through the list's check as if it had decoded the list itself. A
+list the child fails is decoded here. The tables are those each list gets alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from contextlib import closing
+from dataclasses import dataclass, replace
+
+from rtglint import forking
+from rtglint.model.finding import Issue
+from rtglint.model.rows import PolygonList, RowTable
+from rtglint.parse import split
+from rtglint.parse.rows import RowCheck, RowPiece, decode_polygons, decode_rows, from_file
+
+Table = RowTable | PolygonList
+SHARE_AT = 1 << 24  # lists adding up to 16 MiB or more are shared with a second process
+
+
+@dataclass(slots=True)
+class Deferred:
+    """One list waiting for its table (``width`` 0: a POLYGON list)."""
+
+    pieces: Sequence[RowPiece]
+    check: RowCheck
+    width: int
+    max_width: int
+    counters_on: bool
+    size: int
+    table: Table | None = None
+
+    def decode(self, check: RowCheck | None = None) -> Table:
+        check = check or self.check
+        if self.width:
+            return decode_rows(self.pieces, self.width, counters_on=self.counters_on, check=check,
+                               max_width=self.max_width)
+        return decode_polygons(self.pieces, counters_on=self.counters_on, check=check)
+
+
+def size_of(pieces: Sequence[RowPiece], check: RowCheck) -> int:
+    """The bytes of a list's rows in the file (a hollowed text holds a stand-in for them)."""
+    return sum(piece.stop - piece.start for piece in from_file(pieces, check.source))
+
+
+def _there(deferred: Deferred) -> tuple[object, list[Issue]]:
+    """A list decoded in the child: its table, packed, and the problems it would report."""
+    issues: list[Issue] = []
+    table = deferred.decode(replace(deferred.check, report=issues.append))
+    return split.pack(table), issues
+
+
+class SharedLists:
+    """Collects the mid-size lists while the document is built; :meth:`decode` fills their
+    tables."""
+
+    def __init__(self) -> None:
+        self.lists: list[Deferred] = []
+
+    def add(self, pieces: Sequence[RowPiece], check: RowCheck, width: int, max_width: int,
+            counters_on: bool, size: int) -> Deferred:
+        deferred = Deferred(pieces, check, width, max_width, counters_on, size)
+        self.lists.append(deferred)
+        return deferred
+
+    def decode(self) -> None:
+        lists = self.lists
+        if len(lists) < 2 or sum(d.size for d in lists) < SHARE_AT or not forking.usable():
+            for deferred in lists:
+                deferred.table = deferred.decode()
+            return
+        with closing(forking.share(len(lists), lambda k: _there(lists[k]))) as shared:
+            for k, value in shared:
+                deferred = lists[k]
+                if value is None:
+                    deferred.table = deferred.decode()
+                    continue
+                packed, issues = value
+                deferred.table = split.unpack(packed)
+                for issue in issues:
+                    deferred.check.report(issue)
