@@ -1,15 +1,16 @@
 """Benchmark rtglint against a plain C reader and ``wc -l``, side by side, in one run.
 
     python bench/run.py [--sizes 1000 100000 1000000] [--rounds 3] [--out bench/out]
-                        [--skip-batch] [--skip-startup]
+                        [--linear 1 15 160] [--skip-batch] [--skip-startup]
 
 For each generated input (bench/generate.py) it runs, round-robin for ``--rounds`` rounds:
 ``rtglint check --format json`` (full rule set, output to /dev/null), the C reader
 (bench/creader.c compiled with ``gcc -O2`` when gcc is present) and ``wc -l`` (the I/O
 floor), and prints medians and min–max of wall time and peak RSS (from ``os.wait4`` of each
-child), the ratios rtglint/C and rtglint/wc, MB/s and peak RSS ÷ file size. Then start-up
-(``rtglint check --format concise`` on a 5 KB file against ``python -c "import lark"``) and,
-where rtglint has them, batches (``--jobs``) and the cache. The file and start-up runs pass
+child), the ratios rtglint/C and rtglint/wc, MB/s and peak RSS ÷ file size. Then the
+linear cost (MB/s on Maya files of about 1, 15 and 160 MB, as run and beyond the
+start-up), start-up (``rtglint check --format concise`` on a 5 KB file against
+``python -c "import lark"``) and, where rtglint has them, batches (``--jobs``) and the cache. The file and start-up runs pass
 ``--no-cache`` (where the build has it), so that every round lints.
 """
 
@@ -147,6 +148,44 @@ def bench_startup(rounds: int) -> list[str]:
     ]
 
 
+LINEAR_MB = (1, 15, 160)  # the sizes the linear-cost target names
+_MAYA_MB_PER_POLYGON = 266.56 / 1e6  # generate.maya: one object, n-gons, CRLF
+
+
+def bench_linear(out: Path, rounds: int, sizes_mb: Sequence[float] = LINEAR_MB) -> list[str]:
+    """MB/s of ``rtglint check --format json`` on one-object Maya files of about 1, 15 and
+    160 MB, round-robin with the same command on a 5 KB file (the start-up): MB/s as run,
+    and MB/s of the time beyond the start-up (what each further megabyte costs)."""
+    files = []
+    for size in sizes_mb:
+        polygons = max(100, round(size / _MAYA_MB_PER_POLYGON))
+        listing = subprocess.run([sys.executable, str(HERE / "generate.py"), str(out / "inputs"),
+                                  "--polygons", str(polygons), "--only", f"maya_{polygons}.rtg"],
+                                 capture_output=True, text=True, check=True)
+        files += [Path(line.split("\t")[0]) for line in listing.stdout.splitlines()]
+    small = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
+    no_cache = _no_cache()
+    walls: dict[Path, list[float]] = {path: [] for path in [small, *files]}
+    for _ in range(rounds):
+        for path in walls:
+            walls[path].append(run_once(rtglint_argv("check", "--format", "json", *no_cache, str(path))).wall)
+    start_up = statistics.median(walls[small])
+    rows = ["| input | MB | rtglint s (min–max) | MB/s | MB/s beyond the start-up |", "|---|---|---|---|---|"]
+    gross, net = [], []
+    for path in files:
+        size_mb = path.stat().st_size / 1e6
+        wall = median_range(walls[path])
+        gross.append(size_mb / wall[0])
+        net.append(size_mb / max(wall[0] - start_up, 1e-6))
+        rows.append(f"| {path.name} | {size_mb:.1f} | {wall[0]:.3f} ({wall[1]:.3f}–{wall[2]:.3f}) | "
+                    f"{gross[-1]:.1f} | {net[-1]:.1f} |")
+        print(rows[-1], flush=True)
+    rows.append(f"| start-up ({small.name}) | — | {start_up:.3f} | — | — |")
+    rows.append(f"| spread, highest ÷ lowest − 1 (target within ±25%) | — | — | "
+                f"{max(gross) / min(gross) - 1:+.0%} | {max(net) / min(net) - 1:+.0%} |")
+    return rows
+
+
 def _has_option(option: str) -> bool:
     result = subprocess.run(rtglint_argv("check", "--help"), capture_output=True, text=True)
     return option in result.stdout
@@ -221,6 +260,8 @@ def main() -> None:
     parser.add_argument("--batch", type=int, default=2000, help="files in the batch benchmark")
     parser.add_argument("--skip-batch", action="store_true")
     parser.add_argument("--skip-startup", action="store_true")
+    parser.add_argument("--linear", type=float, nargs="*", default=list(LINEAR_MB), metavar="MB",
+                        help="file sizes of the linear-cost table (none: skip it)")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
@@ -232,6 +273,8 @@ def main() -> None:
         files += [p for p in written if not p.name.endswith(".bin")]
     reader = compile_reader(args.out)
     report = ["## Files", "", *bench_files(files, reader, args.rounds)]
+    if args.linear:
+        report += ["", "## Linear cost", "", *bench_linear(args.out, args.rounds, args.linear)]
     if not args.skip_startup:
         report += ["", "## Start-up", "", *bench_startup(args.rounds)]
     if not args.skip_batch:

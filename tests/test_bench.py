@@ -40,13 +40,14 @@ def test_generated_files_are_deterministic_and_valid(tmp_path: Path) -> None:
 def test_run_script_produces_its_table(tmp_path: Path) -> None:
     result = subprocess.run(
         [sys.executable, str(BENCH / "run.py"), "--sizes", "200", "--rounds", "1", "--skip-batch",
-         "--out", str(tmp_path)],
+         "--linear", "0.05", "0.1", "--out", str(tmp_path)],
         capture_output=True, text=True, timeout=300,
     )
     assert result.returncode == 0, result.stderr
     report = (tmp_path / "report.md").read_text()
     assert "| maya_200.rtg |" in report and "rtglint/C" in report
     assert "ratio (target ≤ 1.5)" in report
+    assert "## Linear cost" in report and "MB/s beyond the start-up" in report
 
 
 def test_machine_ceiling_is_a_ratio() -> None:
