@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import os
 import stat
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from contextlib import closing
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from rtglint import __version__
+from rtglint import __version__, forking
 from rtglint.collector import collector_paused
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.dialect import Dialect, Profile, sniff_dialect, sniff_profile
@@ -35,6 +36,7 @@ if TYPE_CHECKING:
     from rtglint.baseline import Baseline
     from rtglint.cache import ResultCache
     from rtglint.companions import Consulted
+    from rtglint.model.document import Document
 
 DEFAULT_MAX_FILE_SIZE = 2 << 30  # 2 GiB
 STDIN_PATH = "-"
@@ -145,12 +147,10 @@ def _lint_bytes(
         document = parse_document(source, dialect, profile)
         diagnostics.extend(_stamp_issue(issue, options) for issue in document.issues)
         context = RuleContext(dialect=dialect, profile=profile, resources=resources)
-        for rule in checks_for(dialect):
-            if not options.selection.enabled(rule):
-                continue
-            assert rule.check is not None
+        rules = [rule for rule in checks_for(dialect) if options.selection.enabled(rule)]
+        for rule, found in _checked(rules, document, context, shared=len(data) >= SHARE_RULES_AT):
             try:
-                for finding in rule.check(document, context):
+                for finding in found if found is not None else _check(rule, document, context):
                     diagnostics.append(_stamp(rule, finding, options))
             except Exception as error:  # a bug in one rule must not hide the others
                 diagnostics.append(_internal_error(f"rule {rule.code} ({rule.name})", error, options))
@@ -163,6 +163,29 @@ def _lint_bytes(
     except Exception as error:  # a bug anywhere else: RTG900, and the run goes on
         diagnostics.append(_internal_error("the parser", error, options))
         return _result(path, dialect, profile, diagnostics, options)
+
+
+SHARE_RULES_AT = 1 << 24  # the rules over a file of 16 MiB or more run in two processes
+
+
+def _check(rule: Rule, document: Document, context: RuleContext) -> Iterator[Finding]:
+    assert rule.check is not None
+    return rule.check(document, context)
+
+
+def _checked(rules: Sequence[Rule], document: Document, context: RuleContext, *, shared: bool
+             ) -> Iterator[tuple[Rule, list[Finding] | None]]:
+    """Each rule with its findings (None: run it here, as the iteration reaches it). For a
+    big file the rules are shared out with a forked child (:func:`rtglint.forking.share`):
+    it runs rules from the end of the list and sends their findings back; a rule that fails
+    there is run here, where its error is reported."""
+    if not shared or len(rules) < 2 or not forking.usable():
+        for rule in rules:
+            yield rule, None
+        return
+    with closing(forking.share(len(rules), lambda k: list(_check(rules[k], document, context)))) as found:
+        for k, findings in found:
+            yield rules[k], findings
 
 
 def _stamp_issue(issue: Issue, options: LintOptions) -> Diagnostic:
