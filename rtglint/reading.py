@@ -215,7 +215,8 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
     if the child fails, this process reads that half as well."""
     from rtglint import forking
 
-    half = data.find(b"\n", size // 2) + 1 if size >= SPLIT_PASS_AT and forking.usable() else 0
+    # the child also counts the lines before its half: this process reads a little more
+    half = data.find(b"\n", size * 13 // 25) + 1 if size >= SPLIT_PASS_AT and forking.usable() else 0
     if not 0 < half < size:
         whole = _pass(data, 0, size, 1)
         return None if whole is None else [whole]
@@ -230,9 +231,12 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
 
 
 def _newlines(data: Buffer, start: int, stop: int) -> int:
+    import numpy as np
+
     count = 0
-    for position in range(start, stop, PASS_CHUNK):
-        count += data[position:min(position + PASS_CHUNK, stop)].count(b"\n")
+    for position in range(start, stop, PASS_CHUNK):  # numpy: bytes.count is slow on dense newlines
+        raw = data[position:min(position + PASS_CHUNK, stop)]
+        count += int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == 10))
     return count
 
 
