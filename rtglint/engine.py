@@ -165,7 +165,7 @@ def _lint_bytes(
         return _result(path, dialect, profile, diagnostics, options)
 
 
-SHARE_RULES_AT = 1 << 24  # the rules over a file of 16 MiB or more run in two processes
+SHARE_RULES_AT = 1 << 22  # the rules over a file of 4 MiB or more run in two processes
 
 
 def _check(rule: Rule, document: Document, context: RuleContext) -> Iterator[Finding]:

@@ -24,7 +24,7 @@ from rtglint.parse import split
 from rtglint.parse.rows import RowCheck, RowPiece, decode_polygons, decode_rows, from_file
 
 Table = RowTable | PolygonList
-SHARE_AT = 1 << 24  # lists adding up to 16 MiB or more are shared with a second process
+SHARE_AT = 1 << 22  # lists adding up to 4 MiB or more are shared with a second process
 
 
 @dataclass(slots=True)
