@@ -242,6 +242,18 @@ def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.Mon
         assert one == two
 
 
+def _split_and_expected(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, list[tuple[object, ...]]]:
+    """A file with findings, its findings in one process, and lists split from now on."""
+    from rtglint.parse import split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
+    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    expected = _findings(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    return path, expected
+
+
 @pytest.mark.parametrize("slow", ["parent", "child"])
 def test_the_faster_process_takes_more_chunks(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                               two_processes: None, slow: str) -> None:
@@ -253,11 +265,7 @@ def test_the_faster_process_takes_more_chunks(tmp_path: Path, monkeypatch: pytes
 
     from rtglint.parse import split
 
-    path = tmp_path / "big.rtg"
-    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
-    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
-    expected = _findings(path)
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    path, expected = _split_and_expected(tmp_path, monkeypatch)
     parent = os.getpid()
     mine: list[int] = []
     real = split.results
@@ -294,11 +302,7 @@ def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
 
     from rtglint.parse import split
 
-    path = tmp_path / "big.rtg"
-    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
-    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
-    expected = _findings(path)
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    path, expected = _split_and_expected(tmp_path, monkeypatch)
     parent = os.getpid()
     real_there = split._decode_there
 
@@ -398,18 +402,10 @@ def _many_objects(name: str) -> str:
     return "\n".join(lines)
 
 
-@pytest.mark.parametrize("name", ["clean", "findings", "bad_rows"])
-def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
+def _count_shares(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """The item counts of every ``forking.share`` from now on (in this process)."""
     from rtglint import forking
-    from rtglint.parse import shared_lists
 
-    path = tmp_path / "many.rtg"
-    path.write_bytes(_many_objects(name).encode())
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
-    one = _findings(path)
-    assert (name == "clean") == (not one)
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
     shares: list[int] = []
     real = forking.share
 
@@ -418,6 +414,21 @@ def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
         return real(count, there)
 
     monkeypatch.setattr(forking, "share", counted)
+    return shares
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_rows"])
+def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
+    from rtglint.parse import shared_lists
+
+    path = tmp_path / "many.rtg"
+    path.write_bytes(_many_objects(name).encode())
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
+    one = _findings(path)
+    assert (name == "clean") == (not one)
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    shares = _count_shares(monkeypatch)
     assert _findings(path) == one
     assert shares and max(shares) >= 12, "the lists were not shared"
 
@@ -451,21 +462,12 @@ def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pyt
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_row"])
 def test_rules_shared_with_a_child_give_the_findings_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                             name: str) -> None:
-    from rtglint import forking
-
     path = tmp_path / "big.rtg"
     path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))[name].encode())
     monkeypatch.setattr(engine, "SHARE_RULES_AT", 1 << 60)
     one = _findings(path)
     monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
-    shares: list[int] = []
-    real = forking.share
-
-    def counted(count, there):  # type: ignore[no-untyped-def]
-        shares.append(count)
-        return real(count, there)
-
-    monkeypatch.setattr(forking, "share", counted)
+    shares = _count_shares(monkeypatch)
     assert _findings(path) == one
     assert shares and shares[-1] > 20, "the rules were not shared"
 
