@@ -74,9 +74,19 @@ class Forked:
     Only where :func:`usable` says so."""
 
     def __init__(self, work: Callable[[], Any]) -> None:
-        read_end, write_end = os.pipe()
+        self._incoming: BinaryIO | None = None
+        self._reaped = True  # until there is a child
+        try:
+            read_end, write_end = os.pipe()
+        except OSError:
+            return  # no descriptor left: no child, and result() says so
         widen(write_end)
-        self._pid = os.fork()
+        try:
+            self._pid = os.fork()
+        except OSError:  # no process left (EAGAIN) or no memory for one
+            os.close(read_end)
+            os.close(write_end)
+            return
         if self._pid == 0:  # the child: work, send, and never return into the caller
             code = 0
             try:
@@ -90,7 +100,7 @@ class Forked:
             finally:
                 os._exit(code)
         os.close(write_end)
-        self._incoming: BinaryIO | None = os.fdopen(read_end, "rb")
+        self._incoming = os.fdopen(read_end, "rb")
         self._reaped = False
 
     def result(self) -> Any:
@@ -193,10 +203,20 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
     kills it if it is still running. Only where :func:`usable` says so."""
     if count <= 0:
         return
-    claims = _Claims(count)
-    read_end, write_end = os.pipe()
+    try:
+        claims = _Claims(count)
+        read_end, write_end = os.pipe()
+    except OSError:  # no shared lock here (no /dev/shm), or no descriptor left: all here
+        yield from ((k, None) for k in range(count))
+        return
     widen(write_end)
-    pid = os.fork()
+    try:
+        pid = os.fork()
+    except OSError:  # no process left (EAGAIN) or no memory for one: all here
+        os.close(read_end)
+        os.close(write_end)
+        yield from ((k, None) for k in range(count))
+        return
     if pid == 0:  # the child: work, send, and never return into the caller
         code = 0
         try:

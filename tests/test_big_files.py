@@ -499,3 +499,34 @@ def test_a_rule_that_fails_in_the_child_is_run_and_reported_here(tmp_path: Path,
     assert _findings(path) == one
     assert any(code == "RTG604" for code, _, _ in one)
     assert failed.read_text().split(), "the child ran no rule"
+
+
+@pytest.mark.parametrize("trouble", ["fork", "lock"])
+def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                          small_thresholds: None, trouble: str) -> None:
+    """fork() failing (EAGAIN: no process left) or no shared lock (no /dev/shm, as in some
+    containers): the same findings, from this process alone, and no internal error."""
+    import errno
+    import multiprocessing
+    import os
+
+    from rtglint.parse import shared_lists, split
+
+    path = tmp_path / "big.rtg"
+    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
+    expected = _findings(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
+    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+
+    def refused(*args: object, **kwargs: object) -> None:
+        raise OSError(errno.EAGAIN if trouble == "fork" else errno.ENOSYS, "refused")
+
+    if trouble == "fork":
+        monkeypatch.setattr(os, "fork", refused)
+    else:
+        context = multiprocessing.get_context("fork")
+        monkeypatch.setattr(type(context), "Lock", refused)
+    assert _findings(path) == expected
+    assert not any(code == "RTG900" for code, _, _ in expected)
