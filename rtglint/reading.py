@@ -235,7 +235,7 @@ def _newlines(data: Buffer, start: int, stop: int) -> int:
 
     count = 0
     for position in range(start, stop, PASS_CHUNK):  # numpy: bytes.count is slow on dense newlines
-        raw = data[position:min(position + PASS_CHUNK, stop)]
+        raw = read_range(data, position, min(position + PASS_CHUNK, stop))  # pages released
         count += int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == 10))
     return count
 

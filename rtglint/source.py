@@ -60,6 +60,9 @@ class Hollow:
     hidden: int
 
 
+_AROUND = 1 << 21  # the kernel maps up to a 2 MiB folio of the page cache at one touch
+
+
 def release(data: Buffer, start: int, end: int) -> None:
     """Let the kernel drop the pages of ``data[start:end]`` from this process (a memory
     map's pages are read from the page cache again if touched): what has been decoded no
@@ -168,7 +171,11 @@ class SourceText:
         end = data.find(b"\n", start)
         if end < 0:
             end = len(data)
-        return data[start:end].decode("latin-1").rstrip("\r")
+        text = data[start:end].decode("latin-1").rstrip("\r")
+        # the pages read, and those the kernel mapped around them (a large folio of the page
+        # cache is mapped whole): the file's pages never pile up in the resident size
+        release(data, max(0, int(self._checkpoints[index]) - _AROUND), min(len(data), end + _AROUND))
+        return text
 
     # -- line index -----------------------------------------------------------------------
     def _line_starts(self) -> np.ndarray:

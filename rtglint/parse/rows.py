@@ -24,7 +24,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList, RowTable
 from rtglint.parse import bulk, messages, split
-from rtglint.source import Buffer, SourceText, Span, give_back, read_range
+from rtglint.source import Buffer, SourceText, Span, give_back, read_range, release
 
 INT32_MAX = 2**31 - 1
 _TAGS = frozenset(("v", "n", "t", "N", "T", "C", "RGB"))
@@ -144,6 +144,9 @@ def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
                     ) -> Iterator[tuple[RowPiece, _Decoded | None, int]]:
     assert piece.data is not None
     bounds = split.bounds(piece.data, piece.start, piece.stop, CHUNK)
+    # finding the bounds mapped a page (a whole folio of the page cache) at each: the child's
+    # chunks would stay mapped here, in the resident size, as this process never reads them
+    release(piece.data, piece.start, piece.stop)
 
     def in_child(raw: bytes) -> RowTable | PolygonList | None:
         return fast(RowPiece("", 0, False, 0, -1, raw))
