@@ -759,12 +759,13 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     """All polygons of a block in one go, or None when any row needs a closer look (then
     the slow path checks and reports row by row)."""
     raw = piece.raw()
-    if raw.translate(None, _ALL_POLYGON):
+    plain = not raw.translate(None, _PLAIN_POLYGON)
+    if not plain and raw.translate(None, _ALL_POLYGON):
         return None
-    if not raw.translate(None, _PLAIN_POLYGON):
-        plain = _plain_polygons(piece, raw, counters_on)
-        if plain is not None:
-            return plain
+    if plain:
+        found = _plain_polygons(piece, raw, counters_on)
+        if found is not None:
+            return found
     tokens = bulk.scan(raw)
     rows = int(tokens.per_row.size)
     if rows == 0:
@@ -866,11 +867,12 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     word = data > 32
     tokens = int(word[0]) + int(np.count_nonzero(word[1:] > word[:-1]))
     ends = int(np.count_nonzero(data == 10)) + (data[-1] != 10)
-    marks = np.flatnonzero(values < 0)
+    negative = values < 0
+    marks = np.flatnonzero(negative)
     if values.size != tokens + ends or marks.size != letters.size + ends:
         return None  # never expected: each token one value, each line end one marker
     kind = -values[marks]
-    numbers = np.delete(values, marks)
+    numbers = values[~negative]
     if numbers.size == 0 or int(numbers.max()) > INT32_MAX:
         return None  # RTG106 row by row (or no number at all)
     before_mark = np.diff(marks, prepend=-1) - 1  # numbers just before each marker
@@ -898,12 +900,14 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     numbered = before_mark > 0
     per_group = np.bincount(row_of_mark[numbered] * 7 + group[numbered], weights=before_mark[numbered],
                             minlength=rows * 7).astype(np.int64).reshape(rows, 7)
-    per_row = per_group.sum(axis=1)
+    per_row = np.bincount(row_of_mark[numbered], weights=before_mark[numbered], minlength=rows).astype(np.int64)
     if (per_row == 0).any():
         return None  # a row of tags alone: the token path places it
     first = np.zeros(rows, dtype=np.int64)
     np.cumsum(per_row[:-1], out=first[1:])
-    layout = _Layout(row_lines, np.repeat(np.arange(rows), per_row), first, int(numbers.size))
+    # the row of each number is asked for only where rows have leading integers
+    row_of = np.repeat(np.arange(rows), per_row) if per_group[:, _LEAD].any() else None
+    layout = _Layout(row_lines, row_of, first, int(numbers.size))
     number_group = np.repeat(group, before_mark)
     return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on)
 
@@ -914,7 +918,7 @@ class _Layout:
     row's first token, and the number of tokens (those ``group`` and ``values`` describe)."""
 
     lines: np.ndarray
-    row_of: np.ndarray
+    row_of: np.ndarray | None  # None: not needed (no row has leading integers or a colour)
     first: np.ndarray
     count: int
 
@@ -957,6 +961,7 @@ def _polygons_from_tokens(
     lead_mask = group == _LEAD
     lead_values = np.zeros((rows, 2), dtype=np.int64)
     if lead_mask.any():
+        assert row_of is not None
         position = np.arange(layout.count) - layout.first[row_of]
         lead_values[row_of[lead_mask], position[lead_mask]] = values[lead_mask].astype(np.int64)
     has_counter = (lead == 2) | ((lead == 1) & counters_on)
@@ -967,7 +972,7 @@ def _polygons_from_tokens(
     colour_tag = np.zeros(rows, dtype=np.int8)
     tail_order = np.zeros(rows, dtype=np.int8)
     if (seen[:, _COLOR] == 1).any():
-        assert tokens is not None
+        assert tokens is not None and row_of is not None
         colour_tag[seen[:, _COLOR] == 1] = _colour_tags(tokens, group, row_of, rows)[seen[:, _COLOR] == 1]
         both = (seen[:, _COLOR] == 1) & (seen[:, _TEXTURE] == 1)
         if both.any():
