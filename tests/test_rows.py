@@ -225,3 +225,13 @@ def test_a_value_too_large_for_float32_keeps_its_block_float64_without_a_warning
         warnings.simplefilter("error")
         table = rows._decode_block(RowPiece(block, 1), 3, 3, False, np.float32)
     assert table is not None and table.values.dtype == np.float64 and table.values[100, 0] == 1e39
+
+
+def test_index_counters_past_float32_precision_stay_exact() -> None:
+    """Regression: counters were read from the values narrowed to float32, so 16777217
+    came out as 16777216 (and RTG307 saw the sequence broken: an error on a good file)."""
+    block = "".join(f"{16_777_200 + i} {i}.5 0.0 1.0\n" for i in range(100))
+    table = rows._decode_block(RowPiece(block, 1), 3, 3, True, np.float32)
+    assert table is not None
+    assert table.counters.tolist() == [16_777_200 + i for i in range(100)]
+    assert table.values.dtype == np.float32

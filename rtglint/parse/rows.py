@@ -434,9 +434,9 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
                                 or (np.abs(numbers[counter_tokens]) > INT32_MAX).any()):
         return None  # the row-by-row path reports it
     rows = per_row.size
-    numbers = _narrowed(numbers, dtype)
     counters = np.zeros(rows, dtype=np.int32)  # |counter| <= INT32_MAX, checked above
-    counters[has_counter] = numbers[counter_tokens].astype(np.int32)
+    counters[has_counter] = numbers[counter_tokens].astype(np.int32)  # before float32 rounds them
+    numbers = _narrowed(numbers, dtype)
     if has_counter.any():
         position = np.arange(tokens.count) - tokens.first[tokens.row_of] - has_counter[tokens.row_of]
         is_value = position >= 0
