@@ -235,3 +235,42 @@ def test_index_counters_past_float32_precision_stay_exact() -> None:
     assert table is not None
     assert table.counters.tolist() == [16_777_200 + i for i in range(100)]
     assert table.values.dtype == np.float32
+
+
+@pytest.mark.parametrize("row", ["5 1.0 2.0 3.0", "1.0 1.0 2.0 3.0", "1e3 1.0 2.0 3.0", "2147483648 1.0 2.0 3.0",
+                                 "-5 1.0 2.0 3.0", "+5 1.0 2.0 3.0", "   7 1.0 2.0 3.0", "\t8 1.0 2.0 3.0",
+                                 "1234567890123 1.0 2.0 3.0", "- 1.0 2.0 3.0", "007 1.0 2.0 3.0",
+                                 "5 1.0 2.0", "5 1.0 2.0 3.0 4.0", "5 1e39 2.0 3.0"])
+@pytest.mark.parametrize("final_newline", [True, False])
+def test_counted_rows_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, row: str,
+                                               final_newline: bool) -> None:
+    """Rows of a counter and three numbers take the tokens-per-line path; it must give what
+    the token path gives (or leave the block to it), and the row-by-row path agrees."""
+    lines = COUNTED.split("\n")[:-1]
+    block = "\n".join(lines[:40] + [row] + lines[40:80]) + ("\n" if final_newline else "")
+    taken: list[bool] = []
+    real = rows._counted_rows
+
+    def counted(*args):  # type: ignore[no-untyped-def]
+        result = real(*args)
+        taken.append(result is not None)
+        return result
+
+    monkeypatch.setattr(rows, "_counted_rows", counted)
+    fast = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
+    wide = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float64)  # as the row-by-row path keeps
+    monkeypatch.setattr(rows, "_full_rows", lambda *args, **kwargs: None)
+    general = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
+    check, issues = _check(block, "VERTEX", "VEC3_ROW")
+    slow = rows._decode_rows_slow([RowPiece(block, 10)], 3, 3, True, check)
+    if general is None:
+        assert fast is None
+    else:
+        assert fast is not None
+        _equal(fast, general)
+        assert fast.values.dtype == general.values.dtype
+        if not issues:
+            assert wide is not None
+            _equal(wide, slow)
+    if row in ("5 1.0 2.0 3.0", "   7 1.0 2.0 3.0", "\t8 1.0 2.0 3.0", "007 1.0 2.0 3.0", "-5 1.0 2.0 3.0"):
+        assert taken == [True, True]

@@ -413,7 +413,7 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
     if raw.translate(None, _ALL_NUMERIC):  # a byte that no numeric row holds
         return None
     if max_width == width or not counters_on:
-        full = _full_rows(piece, raw, max_width, dtype)
+        full = _full_rows(piece, raw, max_width, dtype, counted=max_width == width)
         if full is not None:
             return full
     tokens = bulk.scan(raw)
@@ -517,14 +517,22 @@ def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
     return values
 
 
-def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]) -> RowTable | None:
-    """The common block, every row ``width`` numbers and no counter, found from the
-    tokens per line alone (no token positions); None for any other block."""
+def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating],
+               counted: bool = False) -> RowTable | None:
+    """The common blocks, found from the tokens per line alone (no token positions): every
+    row ``width`` numbers and no counter, or (``counted``) every row an index counter and
+    ``width`` numbers. None for any other block."""
     per_line = bulk.tokens_per_line(raw)
     filled = per_line > 0
-    if not filled.any() or int(per_line.max()) != width or int(per_line[filled].min()) != width:
+    if not filled.any():
+        return None
+    most, least = int(per_line.max()), int(per_line[filled].min())
+    if most != least or most not in (width, width + 1 if counted else width):
         return None
     rows = int(np.count_nonzero(filled))
+    lines = _line_numbers(piece.line, np.flatnonzero(filled))
+    if most == width + 1:
+        return _counted_rows(raw, filled, rows, width, dtype, lines)
     numbers = _fixed_point(raw, rows * width)
     if numbers is None:
         numbers = _fromstring(raw)
@@ -535,7 +543,52 @@ def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]
         widths=np.broadcast_to(np.int8(width), (rows,)),
         has_counter=np.broadcast_to(np.False_, (rows,)),
         counters=np.broadcast_to(np.int32(0), (rows,)),
-        lines=_line_numbers(piece.line, np.flatnonzero(filled)),
+        lines=lines,
+        valid=np.broadcast_to(np.True_, (rows,)),
+    )
+
+
+_COUNTER_LENGTH = 12  # a longer first token (or indentation) is left to the token path
+
+
+def _counted_rows(raw: bytes, filled: np.ndarray, rows: int, width: int, dtype: type[np.floating],
+                  lines: np.ndarray) -> RowTable | None:
+    """Rows of an index counter and ``width`` numbers: the counter must be an integer
+    token (no '.', 'e' or 'E') that fits in 32 bits, as on the token path."""
+    data = np.frombuffer(raw, dtype=np.uint8)
+    starts = np.zeros(filled.size, dtype=np.int64)
+    starts[1:] = np.flatnonzero(data == 10)[: filled.size - 1] + 1
+    at = starts[filled]
+    for _ in range(_COUNTER_LENGTH):  # past the indentation
+        blank = (data[at] == 32) | (data[at] == 9)
+        if not blank.any():
+            break
+        at[blank] += 1
+    else:
+        return None
+    active = np.arange(at.size)
+    for _ in range(_COUNTER_LENGTH + 1):  # along each counter, up to the blank after it
+        head = data[at[active]]
+        if ((head == 46) | (head == 101) | (head == 69)).any():
+            return None  # '.', 'e' or 'E': not an integer
+        active = active[head > 32]
+        if not active.size:
+            break
+        at[active] += 1
+    else:
+        return None
+    numbers = _fromstring(raw)
+    if numbers is None or numbers.size != rows * (width + 1):
+        return None
+    table = numbers.reshape(rows, width + 1)
+    if (np.abs(table[:, 0]) > INT32_MAX).any():
+        return None  # RTG106, row by row
+    return RowTable(
+        values=_narrowed(np.ascontiguousarray(table[:, 1:]), dtype),
+        widths=np.broadcast_to(np.int8(width), (rows,)),
+        has_counter=np.broadcast_to(np.True_, (rows,)),
+        counters=_constant(table[:, 0].astype(np.int32)),
+        lines=lines,
         valid=np.broadcast_to(np.True_, (rows,)),
     )
 
