@@ -274,3 +274,47 @@ def test_counted_rows_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, 
             _equal(wide, slow)
     if row in ("5 1.0 2.0 3.0", "   7 1.0 2.0 3.0", "\t8 1.0 2.0 3.0", "007 1.0 2.0 3.0", "-5 1.0 2.0 3.0"):
         assert taken == [True, True]
+
+
+TAILED_ROWS = [
+    "7 4 v 0 1 2 3 t 0 1 2 3 N 0.0 1.0 0.0 T 2", "7 3 v 0 1 2 RGB 255 0 0", "7 3 v 0 1 2 C 0.5 0.5 0.5",
+    "7 3 v 0 1 2 C 0.5 0.5 0.5 T 1", "7 3 v 0 1 2 T 1 C 0.5 0.5 0.5", "7 3 v 0 1 2 N -0.0 -1.0 1e-3",
+    "7 3 v 0 1 2 N 0.0 1.0", "7 3 v 0 1 2 T 1.5", "7 3 v 0 1.0 2 N 0 0 1", "7.0 3 v 0 1 2", "7 3 v 0 1 2 RG 1 2 3",
+    "7 3 v 0 1 2 RGBR 1 2 3", "7 3 v 0 1 2 N 0 0 1 N 0 0 1", "7 3 v 0 1 2 C 1 1 1 T 1 C 1 1 1",
+    "7 3 v 0 1 2 N 1e300 0 0", "7 3 v 0 1 2 N 0 0 9e300", "7 3 v 0 1 2e5", "7 3 v 0 1 2 N 0 0 1e",
+    "7 3 v -1 +1 2 N .5 0 0", "7 3 v 0 1 2 N - 0 0", "7 3 v 0 1 2 T 2147483648", "N 0 0 1", "",
+    "7 3 v 0 1 2 N 0 0 1\r", "7 3 v 0 1 2 GB 1", "7 3 v 0 1 2Nt 0 0 1", "7 3 v 0 1 2 t 4 5 6 n 1 2 3",
+    "7 3 v 0 1 2 N 1000000001 0 0", "7 3 v 0 1 1500000000 T 1", "1000000009 3 v 0 1 2"]
+
+
+@pytest.mark.parametrize("dialect", [Dialect.RTG18, Dialect.RTG20])
+@pytest.mark.parametrize("row", TAILED_ROWS)
+def test_tailed_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, row: str,
+                                                        dialect: Dialect) -> None:
+    """Blocks with N, T, C or RGB tails take the float-marker path; it must give what the
+    token path gives (or leave the block to it), and the row-by-row path agrees."""
+    lines = RTG18_POLYGONS.split("\n")[:-1]
+    block = "\n".join(lines[:40] + [row] + lines[40:80]) + "\n"
+    taken: list[bool] = []
+    real = rows._tailed_polygons
+
+    def tailed(*args):  # type: ignore[no-untyped-def]
+        result = real(*args)
+        taken.append(result is not None)
+        return result
+
+    monkeypatch.setattr(rows, "_tailed_polygons", tailed)
+    fast = rows._decode_polygon_block(RowPiece(block, 3), True, dialect)
+    assert taken, "the tailed path was not tried"
+    monkeypatch.setattr(rows, "_tailed_polygons", lambda *args: None)
+    general = rows._decode_polygon_block(RowPiece(block, 3), True, dialect)
+    check, issues = _check(block, "POLYGON", "POLYGON_ROW", dialect)
+    slow = rows._decode_polygons_slow([RowPiece(block, 3)], True, check)
+    if general is None:
+        assert fast is None
+    else:
+        assert fast is not None
+        _equal(fast, general)
+        _equal(fast, slow)
+    if dialect is Dialect.RTG18 and row in TAILED_ROWS[:6]:
+        assert taken == [True]

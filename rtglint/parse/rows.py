@@ -815,10 +815,9 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     plain = not raw.translate(None, _PLAIN_POLYGON)
     if not plain and raw.translate(None, _ALL_POLYGON):
         return None
-    if plain:
-        found = _plain_polygons(piece, raw, counters_on)
-        if found is not None:
-            return found
+    found = _plain_polygons(piece, raw, counters_on) if plain else _tailed_polygons(piece, raw, counters_on, dialect)
+    if found is not None:
+        return found
     tokens = bulk.scan(raw)
     rows = int(tokens.per_row.size)
     if rows == 0:
@@ -965,6 +964,134 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on)
 
 
+# --- polygon blocks with tails (rtg18's N, T, C and RGB; PowerAnimator's N) ------------------
+# markers 1000000001 … 1000000009 (digits only: strtod reads them fast, unlike 1e300)
+_TAIL_MARKERS = ((b"\n", b" 1000000009\n"), (b"RGB", b"1000000008"), (b"v", b"1000000001"),
+                 (b"n", b"1000000002"), (b"t", b"1000000003"), (b"N", b"1000000004"), (b"T", b"1000000005"),
+                 (b"C", b"1000000006"))
+_MARKED = 1e9  # a number this large in a row (a marker's size) is left to the token path
+_TAIL_KIND = np.array([-1, _V, _N, _T, _NORMAL, _TEXTURE, _COLOR, -1, _COLOR, _LINE_END], dtype=np.int64)
+_TAIL_NEED = ((_NORMAL, 3), (_TEXTURE, 1), (_COLOR, 3))
+
+
+def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Dialect) -> PolygonList | None:
+    """A block with real numbers in its rows (``N`` normals, ``C``/``RGB`` colours) in one
+    float parse, as :func:`_plain_polygons` does with integers: each tag becomes a marker
+    of 1000000001 and up (a row holding a number that large breaks the count of markers
+    and goes to the token path), each line end another. The bytes '.', 'e' and 'E' may stand only in an N or colour
+    group. None for anything the token path must look at."""
+    data = np.frombuffer(raw, dtype=np.uint8)
+    size = data.size
+    if size == 0:
+        return None
+    high = np.flatnonzero(data > 64)
+    letters = high[(data[high] != 101) & (data[high] != 69)]  # the tags' bytes (not e or E)
+    byte = data[letters]
+    red = letters[byte == 82]
+    if int(np.count_nonzero(byte == 71)) != red.size or int(np.count_nonzero(byte == 66)) != red.size:
+        return None
+    if red.size and (int(red[-1]) + 2 >= size or not ((data[red + 1] == 71) & (data[red + 2] == 66)).all()):
+        return None  # G and B only in RGB
+    heads = letters[(byte != 71) & (byte != 66)]  # each tag's first byte
+    ends = heads + np.where(data[heads] == 82, 3, 1)
+    before = data[np.maximum(heads - 1, 0)]
+    after = data[np.minimum(ends, size - 1)]
+    if not (((heads == 0) | (before <= 32)) & ((ends >= size) | (after <= 32))).all():
+        return None  # a tag inside a word
+    newlines = np.flatnonzero(data == 10)
+    fraction = np.concatenate((np.flatnonzero(data == 46), high[(data[high] == 101) | (data[high] == 69)]))
+    if fraction.size:  # only in an N or colour group: after such a tag, on its line
+        owner = np.searchsorted(heads, fraction) - 1
+        if (owner < 0).any():
+            return None
+        tag_byte = data[heads[owner]]
+        if not ((tag_byte == 78) | (tag_byte == 67) | (tag_byte == 82)).all():
+            return None
+        if (np.searchsorted(newlines, heads[owner]) != np.searchsorted(newlines, fraction)).any():
+            return None
+    text = raw
+    for old, new in _TAIL_MARKERS:
+        text = text.replace(old, new)
+    if data[-1] != 10:
+        text += b" 1000000009"  # the last line ends too
+    values = _fromstring(text)
+    if values is None:
+        return None
+    word = data > 32
+    tokens = int(word[0]) + int(np.count_nonzero(word[1:] > word[:-1]))
+    line_ends = newlines.size + (data[-1] != 10)
+    marked = values >= _MARKED
+    marks = np.flatnonzero(marked)
+    if values.size != tokens + line_ends or marks.size != heads.size + line_ends:
+        return None  # a number as large as a marker, or one token read as two
+    code = (values[marks] - _MARKED).astype(np.int64)
+    if ((code < 1) | (code > 9)).any():
+        return None
+    kind = _TAIL_KIND[code]
+    if (kind < 0).any():
+        return None
+    numbers = values[~marked]
+    if not numbers.size:
+        return None
+    before_mark = np.diff(marks, prepend=-1) - 1
+    opener = np.empty_like(kind)
+    opener[0] = _LINE_END
+    opener[1:] = kind[:-1]
+    tag = kind != _LINE_END
+    follows_tag = opener != _LINE_END
+    # tags rise in a row, but for a colour before a texture; v first, after at most two integers
+    rising = (kind > opener) | ((opener == _COLOR) & (kind == _TEXTURE))
+    if (follows_tag & ~rising).any():
+        return None
+    starts_line = ~follows_tag
+    if (starts_line & (before_mark > 2)).any():
+        return None
+    if (starts_line & ~tag & (before_mark > 0)).any() or (starts_line & tag & (kind != _V)).any():
+        return None
+    if dialect is not Dialect.RTG18 and (tag & (kind >= _TEXTURE)).any():
+        return None  # rtg18 tails in another dialect: RTG407, row by row
+    has_row = starts_line & tag
+    line_of = np.cumsum(~tag) - ~tag
+    row_lines = line_of[has_row]
+    rows = int(row_lines.size)
+    row_of_mark = np.cumsum(has_row) - 1
+    group = np.where(follows_tag, opener, _LEAD)
+    seen = np.bincount(row_of_mark[tag] * 7 + kind[tag], minlength=rows * 7).reshape(rows, 7)
+    if (seen > 1).any():
+        return None  # a tag twice (a colour, then a texture, then a colour)
+    numbered = before_mark > 0
+    per_group = np.bincount(row_of_mark[numbered] * 7 + group[numbered], weights=before_mark[numbered],
+                            minlength=rows * 7).astype(np.int64).reshape(rows, 7)
+    for tail, need in _TAIL_NEED:
+        if ((seen[:, tail] == 1) & (per_group[:, tail] != need)).any():
+            return None
+    per_row = per_group.sum(axis=1)
+    if (per_row == 0).any():
+        return None
+    number_group = np.repeat(group, before_mark)
+    integral = (number_group != _NORMAL) & (number_group != _COLOR)
+    if (np.abs(numbers[integral]) > INT32_MAX).any():
+        return None  # RTG106, row by row
+    first = np.zeros(rows, dtype=np.int64)
+    np.cumsum(per_row[:-1], out=first[1:])
+    row_of = np.repeat(np.arange(rows), per_row)
+    layout = _Layout(row_lines, row_of, first, int(numbers.size))
+    colour_tag = np.zeros(rows, dtype=np.int8)
+    tail_order = np.zeros(rows, dtype=np.int8)
+    colour = kind == _COLOR
+    if colour.any():
+        colour_tag[row_of_mark[colour]] = np.where(code[colour] == 8, 2, 1)
+        texture = kind == _TEXTURE
+        colour_at = np.full(rows, -1, dtype=np.int64)
+        texture_at = np.full(rows, -1, dtype=np.int64)
+        colour_at[row_of_mark[colour]] = np.flatnonzero(colour)
+        texture_at[row_of_mark[texture]] = np.flatnonzero(texture)
+        both = (colour_at >= 0) & (texture_at >= 0)
+        tail_order[both] = (colour_at[both] < texture_at[both]).astype(np.int8)
+    return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on,
+                                 colours=(colour_tag, tail_order))
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class _Layout:
     """Where a block's rows are: the block line of each row, the row of each token, each
@@ -989,9 +1116,11 @@ def _polygons_from_tokens(
     counts: np.ndarray,
     counters_on: bool,
     tokens: bulk.BlockTokens | None = None,
+    colours: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> PolygonList:
     """The polygon list of a block from its tokens (``tokens``: needed only where a row has
-    a colour, to tell ``C`` from ``RGB`` and colour-before-texture)."""
+    a colour, to tell ``C`` from ``RGB`` and colour-before-texture, unless ``colours``
+    gives them: each row's colour tag and whether its colour comes before its texture)."""
     rows = int(layout.lines.size)
     row_of = layout.row_of
 
@@ -1024,7 +1153,9 @@ def _polygons_from_tokens(
     texture = per_row(_TEXTURE, 1)[:, 0].astype(np.int64)
     colour_tag = np.zeros(rows, dtype=np.int8)
     tail_order = np.zeros(rows, dtype=np.int8)
-    if (seen[:, _COLOR] == 1).any():
+    if colours is not None:
+        colour_tag, tail_order = colours
+    elif (seen[:, _COLOR] == 1).any():
         assert tokens is not None and row_of is not None
         colour_tag[seen[:, _COLOR] == 1] = _colour_tags(tokens, group, row_of, rows)[seen[:, _COLOR] == 1]
         both = (seen[:, _COLOR] == 1) & (seen[:, _TEXTURE] == 1)
