@@ -965,6 +965,62 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
 
 
 # --- polygon blocks with tails (rtg18's N, T, C and RGB; PowerAnimator's N) ------------------
+def _marked_values(raw: bytes, data: np.ndarray, integers: bool) -> np.ndarray | None:
+    """The numbers of a tailed block, its tags and line ends as markers; ``integers``: with
+    the points left out, read by the integer parser (see :func:`_real_numbers`)."""
+    text = raw.translate(None, b".") if integers else raw
+    for old, new in _TAIL_MARKERS:
+        text = text.replace(old, new)
+    if data[-1] != 10:
+        text += b" 1000000009"  # the last line ends too
+    return _fromstring_integers(text) if integers else _fromstring(text)
+
+
+def _tail_decimals(raw: bytes, data: np.ndarray) -> int | None:
+    """The number of decimals of every real number of a tailed block when they are all
+    written ``[-]digits.digits`` alike and nothing has an exponent (None: read as floats)."""
+    if b"e" in raw or b"E" in raw:
+        return None
+    dots = np.flatnonzero(data == 46)
+    if not dots.size:
+        return 0
+    blank = np.flatnonzero(data[dots[0] + 1 : dots[0] + 17] <= 32)
+    decimals = int(blank[0]) if blank.size else 0
+    if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
+        return None
+    if not (data[dots + decimals + 1] <= 32).all():
+        return None
+    for k in range(1, decimals + 1):
+        if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
+            return None
+    return decimals
+
+
+def _real_numbers(data: np.ndarray, values: np.ndarray, starts: np.ndarray, newlines: np.ndarray,
+                  decimals: int) -> np.ndarray | None:
+    """The marked values of a tailed block read as integers with the points left out, as
+    float64: each token that had a point divided by 10**decimals (for an integer below
+    2**53, correctly rounded: the bits strtod gives), each "-0" a negative zero. A token's
+    value is its index among the tokens plus the line ends before it (one marker each)."""
+    token_count = np.cumsum(starts, dtype=np.int32)  # tokens begun up to each byte
+
+    def value_of(positions: np.ndarray) -> np.ndarray:
+        return (token_count[positions] - 1) + np.searchsorted(newlines, positions)
+
+    out = values.astype(np.float64)
+    dots = np.flatnonzero(data == 46)
+    if dots.size and decimals:
+        at = value_of(dots)
+        if int(np.abs(values[at]).max()) >= 1 << 53:
+            return None
+        out[at] = values[at] / _POWERS_OF_TEN[decimals]
+    minus = np.flatnonzero(data == 45)
+    if minus.size:
+        at = value_of(minus)
+        out[at[values[at] == 0]] = -0.0
+    return out
+
+
 # markers 1000000001 … 1000000009 (digits only: strtod reads them fast, unlike 1e300)
 _TAIL_MARKERS = ((b"\n", b" 1000000009\n"), (b"RGB", b"1000000008"), (b"v", b"1000000001"),
                  (b"n", b"1000000002"), (b"t", b"1000000003"), (b"N", b"1000000004"), (b"T", b"1000000005"),
@@ -1009,17 +1065,20 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
             return None
         if (np.searchsorted(newlines, heads[owner]) != np.searchsorted(newlines, fraction)).any():
             return None
-    text = raw
-    for old, new in _TAIL_MARKERS:
-        text = text.replace(old, new)
-    if data[-1] != 10:
-        text += b" 1000000009"  # the last line ends too
-    values = _fromstring(text)
+    decimals = _tail_decimals(raw, data)
+    values = _marked_values(raw, data, decimals is not None)
     if values is None:
         return None
     word = data > 32
-    tokens = int(word[0]) + int(np.count_nonzero(word[1:] > word[:-1]))
+    starts = np.empty_like(word)  # where each token starts
+    starts[0] = word[0]
+    np.greater(word[1:], word[:-1], out=starts[1:])
+    tokens = int(np.count_nonzero(starts))
     line_ends = newlines.size + (data[-1] != 10)
+    if decimals is not None and values.size == tokens + line_ends:
+        values = _real_numbers(data, values, starts, newlines, decimals)
+        if values is None:
+            return None
     marked = values >= _MARKED
     marks = np.flatnonzero(marked)
     if values.size != tokens + line_ends or marks.size != heads.size + line_ends:
