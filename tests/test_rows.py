@@ -4,6 +4,7 @@ gives, chunking changes nothing, and bad rows keep their place."""
 from __future__ import annotations
 
 import dataclasses
+import random
 
 import numpy as np
 import pytest
@@ -320,3 +321,50 @@ def test_tailed_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.Monk
         _equal(fast, slow)
     if dialect is Dialect.RTG18 and row in TAILED_ROWS[:6]:
         assert taken == [True]
+
+
+def _random_tailed_block(rng: random.Random) -> str:
+    def number(real: bool) -> str:
+        if real:
+            text = f"{rng.uniform(-2, 2) * rng.choice([1, 1, 0]):.{rng.choice([1, 4, 4, 6])}f}"
+            return rng.choice(["-0.0", "0", "-0", "1e-3", text]) if rng.random() < 0.1 else text
+        return rng.choice(["-0", "-1", "+2", "007"]) if rng.random() < 0.03 else str(rng.randint(0, 3000))
+
+    def row(i: int) -> str:
+        parts = [str(i), "4", "v", *(number(False) for _ in range(4))]
+        if rng.random() < 0.5:
+            parts += ["t", *(number(False) for _ in range(4))]
+        if rng.random() < 0.7:
+            parts += ["N", *(number(True) for _ in range(3))]
+        tails = []
+        if rng.random() < 0.5:
+            tails.append(["T", number(False)])
+        if rng.random() < 0.4:
+            tails.append([rng.choice(["C", "RGB"]), *(number(rng.random() < 0.5) for _ in range(3))])
+        rng.shuffle(tails)
+        return " ".join(parts + [token for tail in tails for token in tail])
+
+    return "".join(row(i) + "\n" for i in range(rng.randint(5, 60)))
+
+
+def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Seeded random rtg18 blocks (fixed-point and other reals, negative zeros, colours
+    before and after textures): the marker paths give the token path's arrays bit for bit."""
+    rng = random.Random(7)
+    real = rows._tailed_polygons
+    for _ in range(300):
+        block = _random_tailed_block(rng)
+        monkeypatch.setattr(rows, "_tailed_polygons", real)
+        fast = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        monkeypatch.setattr(rows, "_tailed_polygons", lambda *args: None)
+        general = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        assert (fast is None) == (general is None), block
+        if fast is None or general is None:
+            continue
+        for field in dataclasses.fields(fast):
+            left, right = getattr(fast, field.name), getattr(general, field.name)
+            if dataclasses.is_dataclass(left):
+                _equal(left, right)
+            else:
+                a, b = np.ascontiguousarray(left), np.ascontiguousarray(right)
+                assert a.shape == b.shape and a.tobytes() == b.astype(a.dtype).tobytes(), (field.name, block)
