@@ -324,10 +324,14 @@ def test_tailed_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.Monk
 
 
 def _random_tailed_block(rng: random.Random) -> str:
+    decimals = rng.choice([1, 4, 6])  # one number of decimals for the block, mostly
+
     def number(real: bool) -> str:
         if real:
-            text = f"{rng.uniform(-2, 2) * rng.choice([1, 1, 0]):.{rng.choice([1, 4, 4, 6])}f}"
-            return rng.choice(["-0.0", "0", "-0", "1e-3", text]) if rng.random() < 0.1 else text
+            text = f"{rng.uniform(-2, 2) * rng.choice([1, 1, 0, -0.0]):.{decimals}f}"
+            if rng.random() < 0.02:
+                return rng.choice(["-0.0", "0", "-0", "1e-3", "0.25"])
+            return text
         return rng.choice(["-0", "-1", "+2", "007"]) if rng.random() < 0.03 else str(rng.randint(0, 3000))
 
     def row(i: int) -> str:
@@ -352,8 +356,10 @@ def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: 
     before and after textures): the marker paths give the token path's arrays bit for bit."""
     rng = random.Random(7)
     real = rows._tailed_polygons
+    fixed_point = 0
     for _ in range(300):
         block = _random_tailed_block(rng)
+        fixed_point += rows._tail_decimals(block.encode(), np.frombuffer(block.encode(), np.uint8)) is not None
         monkeypatch.setattr(rows, "_tailed_polygons", real)
         fast = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
         monkeypatch.setattr(rows, "_tailed_polygons", lambda *args: None)
@@ -368,3 +374,4 @@ def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: 
             else:
                 a, b = np.ascontiguousarray(left), np.ascontiguousarray(right)
                 assert a.shape == b.shape and a.tobytes() == b.astype(a.dtype).tobytes(), (field.name, block)
+    assert fixed_point > 100  # the integer reading of the reals was exercised
