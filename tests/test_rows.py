@@ -136,6 +136,41 @@ def test_tokens_per_line_counts_what_a_scan_finds(raw: bytes) -> None:
     assert bulk.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]
 
 
+def _record(monkeypatch: pytest.MonkeyPatch, name: str) -> list[bool]:
+    """From now on, whether each call of ``rows.<name>`` decoded its block (not None)."""
+    taken: list[bool] = []
+    real = getattr(rows, name)
+
+    def recorded(*args):  # type: ignore[no-untyped-def]
+        result = real(*args)
+        taken.append(result is not None)
+        return result
+
+    monkeypatch.setattr(rows, name, recorded)
+    return taken
+
+
+def _polygons_three_ways(monkeypatch: pytest.MonkeyPatch, block: str, path: str, counters: bool,
+                         dialect: Dialect) -> list[bool]:
+    """The block by ``path`` (a marker path of ``rows``), by the token path and row by row:
+    the marker path gives what the token path gives (or leaves the block to it), and the
+    row-by-row path agrees. Whether the marker path decoded the block, each time."""
+    taken = _record(monkeypatch, path)
+    fast = rows._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    assert taken, f"{path} was not tried"
+    monkeypatch.setattr(rows, path, lambda *args: None)
+    general = rows._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    check, _ = _check(block, "POLYGON", "POLYGON_ROW", dialect)
+    slow = rows._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    if general is None:
+        assert fast is None
+    else:
+        assert fast is not None
+        _equal(fast, general)
+        _equal(fast, slow)
+    return taken
+
+
 PLAIN_ROWS = [
     "v 0 1 2", "3 v 0 1 2", "7 3 v 0 1 2", "1 2 3 v 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2", "v 0 1 2 t 0 1 2",
     "v 0 1 2 t 0 1 2 n 0 1 2", "v 0 1 2 v 3", "n 0 1 2", "v", "v 0 1 n", "0 1 2", "v0 1 2", "vv 1 2",
@@ -152,27 +187,7 @@ def test_plain_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.Monke
     path gives (or leave the block to it), and the row-by-row path agrees with both."""
     lines = MAYA_POLYGONS.split("\n")
     block = "\n".join(lines[:8] + [row] + lines[8:16] + [row]) + ("\n" if final_newline else "")
-    taken: list[bool] = []
-    real = rows._plain_polygons
-
-    def plain(*args):  # type: ignore[no-untyped-def]
-        result = real(*args)
-        taken.append(result is not None)
-        return result
-
-    monkeypatch.setattr(rows, "_plain_polygons", plain)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
-    assert taken, "the plain path was not tried"
-    monkeypatch.setattr(rows, "_plain_polygons", lambda *args: None)
-    general = rows._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
-    check, issues = _check(block, "POLYGON", "POLYGON_ROW")
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], counters, check)
-    if general is None:
-        assert fast is None
-    else:
-        assert fast is not None
-        _equal(fast, general)
-        _equal(fast, slow)
+    taken = _polygons_three_ways(monkeypatch, block, "_plain_polygons", counters, Dialect.RTG20)
     if row in ("v 0 1 2", "3 v 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2", "", "v 0 1 2\r", "\tv\t0 1 2 "):
         assert taken == [True]  # the common rows do not fall back
 
@@ -249,15 +264,7 @@ def test_counted_rows_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, 
     the token path gives (or leave the block to it), and the row-by-row path agrees."""
     lines = COUNTED.split("\n")[:-1]
     block = "\n".join(lines[:40] + [row] + lines[40:80]) + ("\n" if final_newline else "")
-    taken: list[bool] = []
-    real = rows._counted_rows
-
-    def counted(*args):  # type: ignore[no-untyped-def]
-        result = real(*args)
-        taken.append(result is not None)
-        return result
-
-    monkeypatch.setattr(rows, "_counted_rows", counted)
+    taken = _record(monkeypatch, "_counted_rows")
     fast = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
     wide = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float64)  # as the row-by-row path keeps
     monkeypatch.setattr(rows, "_full_rows", lambda *args, **kwargs: None)
@@ -298,27 +305,7 @@ def test_tailed_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.Monk
     token path gives (or leave the block to it), and the row-by-row path agrees."""
     lines = RTG18_POLYGONS.split("\n")[:-1]
     block = "\n".join(lines[:40] + [row] + lines[40:80]) + "\n"
-    taken: list[bool] = []
-    real = rows._tailed_polygons
-
-    def tailed(*args):  # type: ignore[no-untyped-def]
-        result = real(*args)
-        taken.append(result is not None)
-        return result
-
-    monkeypatch.setattr(rows, "_tailed_polygons", tailed)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), True, dialect)
-    assert taken, "the tailed path was not tried"
-    monkeypatch.setattr(rows, "_tailed_polygons", lambda *args: None)
-    general = rows._decode_polygon_block(RowPiece(block, 3), True, dialect)
-    check, issues = _check(block, "POLYGON", "POLYGON_ROW", dialect)
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], True, check)
-    if general is None:
-        assert fast is None
-    else:
-        assert fast is not None
-        _equal(fast, general)
-        _equal(fast, slow)
+    taken = _polygons_three_ways(monkeypatch, block, "_tailed_polygons", True, dialect)
     if dialect is Dialect.RTG18 and row in TAILED_ROWS[:6]:
         assert taken == [True]
 
