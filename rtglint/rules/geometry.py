@@ -70,12 +70,14 @@ def _number(value: float) -> str:
 
 
 _CHUNK = 1 << 20  # rows or index entries at a time: bounded temporaries on a big list
+_SORT_CHUNK = 1 << 18  # index entries at a time where each costs several int64 temporaries
 
 
 def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
     """Per polygon: how many ``v`` indices it writes and how many of them repeat an earlier
     one of the same polygon (``[0, 1, 2, 2]`` → 4 and 1). Polygons are taken a run of about
-    :data:`_CHUNK` indices at a time (each polygon whole), so the sort keys stay small."""
+    :data:`_SORT_CHUNK` indices at a time (each polygon whole), so the sort keys stay small
+    (five int64 temporaries of the run: 10 MiB)."""
     group = polygons.v
     lengths = group.lengths()
     count = len(polygons)
@@ -84,7 +86,7 @@ def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
     first = 0
     while first < count:
         # the polygons from `first` whose indices fit in one chunk (at least one polygon)
-        last = int(np.searchsorted(start, int(start[first]) + _CHUNK, side="right")) - 1
+        last = int(np.searchsorted(start, int(start[first]) + _SORT_CHUNK, side="right")) - 1
         last = min(max(last, first + 1), count)
         a, b = int(start[first]), int(start[last])
         if b > a:
@@ -427,7 +429,9 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         if len(objects) == 1:  # a big object: its first row is one number, not an array to add
             b, first_row, size = located[0]
             if b >= 0:
-                used[b][first_row + index[(index >= 0) & (index < size)]] = True
+                for a in range(0, index.shape[0], _CHUNK):  # bounded temporaries
+                    part = index[a : a + _CHUNK]
+                    used[b][first_row + part[(part >= 0) & (part < size)]] = True
             continue
         owner_batch = polygon_batch.per_entry(group, [b for b, _, _ in located])
         first = polygon_batch.per_entry(group, [f for _, f, _ in located])
