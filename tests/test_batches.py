@@ -119,14 +119,17 @@ def test_mutated_documents(data, dialect):
 
 @pytest.mark.parametrize("counters", [False, True])
 def test_geometry_in_small_chunks_reports_the_same(counters):
-    """RTG601/608 and RTG603 take big lists a chunk at a time: with chunks of 2 rows or
-    indices (every polygon across a boundary) the findings are the same."""
-    from rtglint.rules import geometry
+    """RTG601/605/608, RTG603 and RTG307 take big lists a chunk at a time: with chunks of 2
+    rows or indices (every polygon across a boundary) the findings are the same."""
+    from rtglint.rules import geometry, references
 
     data = many_objects(counters)
     whole = _lint(data, Dialect.RTG20)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(geometry, "_CHUNK", 2)
+        patch.setattr(geometry, "_SORT_CHUNK", 2)
+        patch.setattr(references, "_COUNTER_CHUNK", 2)
         chunked = _lint(data, Dialect.RTG20)
     assert chunked == whole
     assert any("RTG601" in d for d in whole) and any("RTG603" in d for d in whole)
+    assert not counters or any("RTG307" in d for d in whole)

@@ -293,6 +293,22 @@ def _first_bad_count(what: str, numbered: Iterable[tuple[Count | None, str]]) ->
             return
 
 
+_COUNTER_CHUNK = 1 << 20  # rows at a time: a big list's expected counters are never one array
+
+
+def _wrong_counters(batch: Batch[RowTable] | Batch[PolygonList]) -> np.ndarray:
+    """For each row of the batch: whether it is valid, has a counter, and the counter is
+    not the row's index in its object's list."""
+    rows = batch.rows
+    local = batch.local_rows() if len(batch.objects) > 1 else None
+    wrong = np.empty(len(rows), dtype=bool)
+    for a in range(0, len(rows), _COUNTER_CHUNK):
+        b = min(len(rows), a + _COUNTER_CHUNK)
+        expected = np.arange(a, b) if local is None else local[a:b]
+        wrong[a:b] = rows.valid[a:b] & rows.has_counter[a:b] & (rows.counters[a:b] != expected)
+    return wrong
+
+
 @rule(
     "RTG307", "index-counter-sequence", Severity.ERROR,
     "{list} index counter {actual} stands where {expected} is expected",
@@ -324,8 +340,7 @@ def index_counter_sequence(doc: Document, ctx: RuleContext) -> Iterator[Finding]
             rows = batch.rows
             if not rows.has_counter.any():
                 continue
-            wrong = rows.valid & rows.has_counter & (rows.counters != batch.local_rows())
-            for obj, row, at, _ in batch.first_per_object(wrong):
+            for obj, row, at, _ in batch.first_per_object(_wrong_counters(batch)):
                 yield Finding(doc.source.token_span(int(rows.lines[at]), 0),
                               {"list": tag, "actual": int(rows.counters[at]), "expected": row},
                               pointer=pointer("objects", obj.index, part, row))
