@@ -14,9 +14,10 @@ from hypothesis import strategies as st
 from rtglint.dialect import Dialect
 from rtglint.model.finding import Issue
 from rtglint.model.rows import PolygonList, RowTable
-from rtglint.parse import rows
+from rtglint.parse import polygons, rows
 from rtglint.parse.grammars import row_pattern
-from rtglint.parse.rows import RowCheck, RowPiece, decode_polygons, decode_rows
+from rtglint.parse.polygons import decode_polygons
+from rtglint.parse.rows import RowCheck, RowPiece, decode_rows
 from rtglint.source import SourceText
 
 
@@ -60,9 +61,9 @@ def test_numeric_fast_path_equals_row_by_row(block: str, counters: bool) -> None
     (RTG18_POLYGONS, True, Dialect.RTG18)])
 def test_polygon_fast_path_equals_row_by_row(block: str, counters: bool, dialect: Dialect) -> None:
     check, issues = _check(block, "POLYGON", "POLYGON_ROW", dialect)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
     assert fast is not None
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], counters, check)
     _equal(fast, slow)
     assert not issues
 
@@ -76,8 +77,8 @@ def test_integer_polygons_decode_as_row_by_row(row: str) -> None:
     block = MAYA_POLYGONS[:400] + row + "\n" + MAYA_POLYGONS[400:800]
     block = block[: block.rfind("\n") + 1]
     check, issues = _check(block, "POLYGON", "POLYGON_ROW")
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], False, check)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], False, check)
+    fast = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
     if issues:
         assert fast is None  # the slow path reports the row
     else:
@@ -136,32 +137,32 @@ def test_tokens_per_line_counts_what_a_scan_finds(raw: bytes) -> None:
     assert bulk.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]
 
 
-def _record(monkeypatch: pytest.MonkeyPatch, name: str) -> list[bool]:
-    """From now on, whether each call of ``rows.<name>`` decoded its block (not None)."""
+def _record(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list[bool]:
+    """From now on, whether each call of ``module.<name>`` decoded its block (not None)."""
     taken: list[bool] = []
-    real = getattr(rows, name)
+    real = getattr(module, name)
 
     def recorded(*args):  # type: ignore[no-untyped-def]
         result = real(*args)
         taken.append(result is not None)
         return result
 
-    monkeypatch.setattr(rows, name, recorded)
+    monkeypatch.setattr(module, name, recorded)
     return taken
 
 
 def _polygons_three_ways(monkeypatch: pytest.MonkeyPatch, block: str, path: str, counters: bool,
                          dialect: Dialect) -> list[bool]:
-    """The block by ``path`` (a marker path of ``rows``), by the token path and row by row:
+    """The block by ``path`` (a marker path of ``polygons``), by the token path and row by row:
     the marker path gives what the token path gives (or leaves the block to it), and the
     row-by-row path agrees. Whether the marker path decoded the block, each time."""
-    taken = _record(monkeypatch, path)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    taken = _record(monkeypatch, polygons, path)
+    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
     assert taken, f"{path} was not tried"
-    monkeypatch.setattr(rows, path, lambda *args: None)
-    general = rows._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    monkeypatch.setattr(polygons, path, lambda *args: None)
+    general = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
     check, _ = _check(block, "POLYGON", "POLYGON_ROW", dialect)
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], counters, check)
     if general is None:
         assert fast is None
     else:
@@ -198,8 +199,8 @@ def test_a_tag_letter_glued_to_a_number_is_left_to_the_row_by_row_path(row: str)
     """Regression: "2n" lost its letter in the bulk parse and passed as 2."""
     block = "\n".join(PA_POLYGONS.split("\n")[:5] + [row] + PA_POLYGONS.split("\n")[5:])
     check, issues = _check(block, "POLYGON", "POLYGON_ROW")
-    slow = rows._decode_polygons_slow([RowPiece(block, 3)], True, check)
-    fast = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG20)
+    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], True, check)
+    fast = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG20)
     if issues:
         assert fast is None
     else:
@@ -264,7 +265,7 @@ def test_counted_rows_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, 
     the token path gives (or leave the block to it), and the row-by-row path agrees."""
     lines = COUNTED.split("\n")[:-1]
     block = "\n".join(lines[:40] + [row] + lines[40:80]) + ("\n" if final_newline else "")
-    taken = _record(monkeypatch, "_counted_rows")
+    taken = _record(monkeypatch, rows, "_counted_rows")
     fast = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
     wide = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float64)  # as the row-by-row path keeps
     monkeypatch.setattr(rows, "_full_rows", lambda *args, **kwargs: None)
@@ -342,15 +343,15 @@ def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: 
     """Seeded random rtg18 blocks (fixed-point and other reals, negative zeros, colours
     before and after textures): the marker paths give the token path's arrays bit for bit."""
     rng = random.Random(7)
-    real = rows._tailed_polygons
+    real = polygons._tailed_polygons
     fixed_point = 0
     for _ in range(300):
         block = _random_tailed_block(rng)
-        fixed_point += rows._tail_decimals(block.encode(), np.frombuffer(block.encode(), np.uint8)) is not None
-        monkeypatch.setattr(rows, "_tailed_polygons", real)
-        fast = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
-        monkeypatch.setattr(rows, "_tailed_polygons", lambda *args: None)
-        general = rows._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        fixed_point += polygons._tail_decimals(block.encode(), np.frombuffer(block.encode(), np.uint8)) is not None
+        monkeypatch.setattr(polygons, "_tailed_polygons", real)
+        fast = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        monkeypatch.setattr(polygons, "_tailed_polygons", lambda *args: None)
+        general = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
         assert (fast is None) == (general is None), block
         if fast is None or general is None:
             continue

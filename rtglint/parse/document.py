@@ -47,8 +47,9 @@ from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import split
 from rtglint.parse.blocks import BLOCK, ListText, ObjectText, UsesText
 from rtglint.parse.grammars import row_pattern
+from rtglint.parse.polygons import decode_polygons
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
-from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_polygons, decode_rows
+from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_rows
 from rtglint.parse.shared_lists import Deferred, SharedLists, size_of
 from rtglint.parse.small_lists import Pending, SmallLists, gatherable
 from rtglint.source import SourceText, Span

@@ -21,7 +21,8 @@ from rtglint import forking
 from rtglint.model.finding import Issue
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import split
-from rtglint.parse.rows import RowCheck, RowPiece, decode_polygons, decode_rows, from_file
+from rtglint.parse.polygons import decode_polygons
+from rtglint.parse.rows import RowCheck, RowPiece, decode_rows, from_file
 
 Table = RowTable | PolygonList
 SHARE_AT = 1 << 22  # lists adding up to 4 MiB or more are shared with a second process

@@ -25,15 +25,8 @@ import numpy as np
 from rtglint.dialect import Dialect
 from rtglint.model.document import RowCut
 from rtglint.model.rows import PolygonList, RowTable
-from rtglint.parse.rows import (
-    SMALL,
-    RowCheck,
-    RowPiece,
-    _decode_block,
-    _decode_polygon_block,
-    decode_polygons,
-    decode_rows,
-)
+from rtglint.parse.polygons import _decode_polygon_block, decode_polygons
+from rtglint.parse.rows import SMALL, RowCheck, RowPiece, _decode_block, decode_rows
 
 Table = RowTable | PolygonList
 _FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
