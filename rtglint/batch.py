@@ -4,8 +4,8 @@
 per run, imports the engine, the parser and the rules (:data:`PRELOAD`) and nothing else
 (not the CLI, click, typer, the reporters or rich), and each worker is forked from it with
 all of that already imported, so no worker re-imports anything. ``fork`` of the main
-process would be as cheap, but the main process may have threads by then (the progress
-bar's refresh thread, the cache's hashing threads) and forking a process with threads can
+process would be as cheap, but the main process may have threads by then (the cache's
+hashing threads) and forking a process with threads can
 leave a lock held forever in the child (Python 3.12 warns about it); ``spawn`` re-imports
 everything in every worker. Where there is no forkserver (Windows), ``spawn`` is used.
 

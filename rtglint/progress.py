@@ -1,7 +1,9 @@
 """The progress bar of long runs: rich, on stderr, only when stderr is a terminal and the run
 covers more than :data:`MIN_FILES` files or :data:`MIN_BYTES` bytes. It is transient (gone
 when the run ends, before the report is printed) and never touches standard output, so no
-machine format ever sees it. rich is imported only when a bar is shown.
+machine format ever sees it. rich is imported only when a bar is shown. The bar is redrawn
+as files finish, not by a thread of its own: a process with a second thread does not fork,
+and a big file's lint shares its work with a forked child (:mod:`rtglint.forking`).
 """
 
 from __future__ import annotations
@@ -66,14 +68,17 @@ class ProgressBar:
             TimeRemainingColumn(),
             console=Console(file=self.stream),
             transient=True,
+            auto_refresh=False,  # no refresh thread: a big file's lint forks (rtglint.forking)
         )
         self._progress.start()
         self._task = self._progress.add_task("linting", total=self.total)
+        self._progress.refresh()
         return self
 
     def advance(self, files: int) -> None:
         if self._progress is not None and self._task is not None:
             self._progress.advance(self._task, files)
+            self._progress.refresh()
 
     def __exit__(
         self,

@@ -343,3 +343,26 @@ def test_a_small_run_imports_no_pool_no_cache_and_no_rich(tmp_path: Path) -> Non
     subprocess.run([sys.executable, "-c", script], cwd=tmp_path, check=True, timeout=WAIT,
                    env={**os.environ, "PYTHONPATH": str(REPO)})
     assert sorted(os.listdir(tmp_path)) == ["a.rtg"]
+
+
+def test_the_progress_bar_runs_no_thread_so_a_big_file_still_forks() -> None:
+    """rich's auto-refresh is a thread, and a process with a second thread does not fork:
+    on a terminal, a big file's lint lost its second process (3.2 s instead of 2.1 s)."""
+    import io
+    import threading
+
+    from rtglint import forking
+    from rtglint.progress import ProgressBar
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    before = threading.active_count()
+    stream = Terminal()
+    with ProgressBar(3, stream) as bar:
+        assert threading.active_count() == before
+        if before == 1:
+            assert forking.usable()
+        bar.advance(2)
+    assert "linting" in stream.getvalue()  # it was drawn
