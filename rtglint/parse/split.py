@@ -1,19 +1,14 @@
 """Two processes decode one big list: the chunks of a list's rows in a file's bytes are
-shared out between this process, which takes them from the front, and a child forked for
-the list, which takes them from the back, until the two meet (:class:`_Claims`), so each
-decodes as much as its speed allows. The child reads the same memory map (nothing of the
-text is copied or sent), keeps its results and sends their arrays back, raw, through a
-pipe once the two have met; this process yields its own chunks as it goes, then the
-child's, so the output is the same as one process's. A chunk the child could not decode
-in bulk (or any trouble in the child) is decoded here, row by row, where its problems are
-reported.
+shared out (:func:`rtglint.forking.share`) between this process, which takes them from the
+front, and a child forked for the list, which takes them from the back, until the two
+meet, so each decodes as much as its speed allows. The child reads the same memory map
+(nothing of the text is copied or sent) and sends each chunk's arrays back, raw
+(:func:`pack`); this process yields its own chunks as it goes, then the child's, so the
+output is the same as one process's. A chunk the child could not decode in bulk (or any
+trouble in the child) is decoded here, row by row, where its problems are reported.
 
-Used only where it pays: a list of at least :data:`SPLIT_AT` bytes, ``os.fork`` available
-and this process running no other thread (forking a process with threads can leave a lock
-held for ever in the child). The child never outlives the list: it is killed and reaped on
-any error or Ctrl-C here, and it ends at once on Ctrl-C itself or when this process goes
-away (its next write fails). A child that dies holding the lock is noticed while waiting
-for it.
+Used only where it pays: a list of at least :data:`SPLIT_AT` bytes, and where
+:func:`rtglint.forking.usable` says a child may be forked.
 """
 
 from __future__ import annotations
