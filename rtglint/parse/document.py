@@ -563,4 +563,4 @@ class _Builder:
             ChannelValue(Word(tokens[k], spans[k]), Real(tokens[k + 1], float(tokens[k + 1]), spans[k + 1]))
             for k in range(1, len(tokens) - 1, 2)
         )
-        return StreamLine(frame, channels, pointer("stream", len(self.stream)))
+        return StreamLine(frame, channels, f"/stream/{len(self.stream)}")  # pointer("stream", k), inline

@@ -380,12 +380,14 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             for record in frame.records:
                 owner = f"FRAME {frame_label}" + (f" record {record.name.text}" if record.name else "")
                 yield from _non_finite_transforms(record.transforms, owner, record.pointer)
+    isfinite = math.isfinite  # a stream has a value per channel per frame: the message only for a finding
     for line in doc.stream:
-        yield from _non_finite_reals((line.frame,), "a frame stamp", line.pointer)
+        if not isfinite(line.frame.value):
+            yield from _non_finite_reals((line.frame,), "a frame stamp", line.pointer)
         for channel in line.channels:
-            if channel.value is not None:
-                yield from _non_finite_reals((channel.value,),
-                                             f"{channel.channel.text} at frame {line.frame.text[:-1]}",
+            value = channel.value
+            if value is not None and not isfinite(value.value):
+                yield from _non_finite_reals((value,), f"{channel.channel.text} at frame {line.frame.text[:-1]}",
                                              line.pointer)
 
 
