@@ -12,6 +12,7 @@ import os
 import pickle
 import signal
 import struct
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import Any, BinaryIO
@@ -23,6 +24,23 @@ LOST = (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeE
 
 def usable() -> bool:
     return hasattr(os, "fork") and threading.active_count() == 1
+
+
+def start_child(parent: int) -> None:
+    """What a forked child does first: end at once on Ctrl-C (quietly, SIGINT's default)
+    and, on Linux, be killed by the kernel when ``parent`` dies (PR_SET_PDEATHSIG), so that
+    a SIGTERM or SIGKILL of the parent leaves no child working on alone."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    if not sys.platform.startswith("linux"):
+        return  # elsewhere the child's next write to the pipe fails instead
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # 1: PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent died before the request took hold
+        os._exit(1)
 
 
 def widen(pipe: int) -> None:
@@ -81,6 +99,7 @@ class Forked:
         except OSError:
             return  # no descriptor left: no child, and result() says so
         widen(write_end)
+        parent = os.getpid()
         try:
             self._pid = os.fork()
         except OSError:  # no process left (EAGAIN) or no memory for one
@@ -91,7 +110,7 @@ class Forked:
             code = 0
             try:
                 os.close(read_end)
-                signal.signal(signal.SIGINT, signal.SIG_DFL)
+                start_child(parent)
                 value = work()
                 with os.fdopen(write_end, "wb") as out:
                     write_value(out, value)
@@ -183,8 +202,8 @@ def run_there(there: Callable[[int], Any], k: int) -> Any:
         return None
 
 
-def _child(count_claims: _Claims, there: Callable[[int], Any], write_end: int) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_DFL)  # Ctrl-C ends the child at once, quietly
+def _child(count_claims: _Claims, there: Callable[[int], Any], write_end: int, parent: int) -> None:
+    start_child(parent)
     done: list[tuple[int, Any]] = []
     while (k := count_claims.take(front=False)) is not None:
         done.append((k, run_there(there, k)))
@@ -210,6 +229,7 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
         yield from ((k, None) for k in range(count))
         return
     widen(write_end)
+    parent = os.getpid()
     try:
         pid = os.fork()
     except OSError:  # no process left (EAGAIN) or no memory for one: all here
@@ -221,7 +241,7 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
         code = 0
         try:
             os.close(read_end)
-            _child(claims, there, write_end)
+            _child(claims, there, write_end, parent)
         except BaseException:
             code = 1
         finally:

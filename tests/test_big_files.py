@@ -530,3 +530,44 @@ def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkey
         monkeypatch.setattr(type(context), "Lock", refused)
     assert _findings(path) == expected
     assert not any(code == "RTG900" for code, _, _ in expected)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+@pytest.mark.parametrize("how", ["Forked", "share"])
+def test_a_child_dies_with_its_parent(tmp_path: Path, how: str) -> None:
+    """A parent killed outright (SIGKILL, or SIGTERM's default) leaves no child working on
+    alone: the kernel kills it too."""
+    import subprocess
+    import time
+
+    code = f"""
+import os, sys, time
+from contextlib import closing
+from rtglint import forking
+if {how!r} == "Forked":
+    child = forking.Forked(lambda: time.sleep(60))
+    print(child._pid, flush=True)
+else:
+    shared = forking.share(2, lambda k: time.sleep(60))
+    next(shared)  # the child is forked; this process takes item 0
+    print("started", flush=True)
+time.sleep(0.5)
+os.kill(os.getpid(), 9)
+"""
+    process = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    first = process.stdout.readline() if process.stdout else ""
+    children = subprocess.run(["pgrep", "-P", str(process.pid)], capture_output=True, text=True).stdout.split()
+    process.wait(timeout=30)
+    assert first and children, "no child was started"
+
+    def alive(pid: int) -> bool:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except (FileNotFoundError, ProcessLookupError):
+            return False
+        return state != "Z"
+
+    deadline = time.monotonic() + 10
+    while any(alive(int(pid)) for pid in children) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert not any(alive(int(pid)) for pid in children), "the child outlived its parent"
