@@ -85,6 +85,47 @@ def read_value(incoming: BinaryIO) -> Any:
     return pickle.loads(meta, buffers=buffers)
 
 
+def _fork(body: Callable[[BinaryIO], None]) -> tuple[int, BinaryIO] | None:
+    """A child forked to run ``body`` on the write end of a pipe (then it exits, never
+    returning into the caller): its pid and the read end here. None where no child can be
+    had (no descriptor left, or fork fails with EAGAIN or ENOMEM): the caller does the work."""
+    try:
+        read_end, write_end = os.pipe()
+    except OSError:
+        return None
+    widen(write_end)
+    parent = os.getpid()
+    try:
+        pid = os.fork()
+    except OSError:
+        os.close(read_end)
+        os.close(write_end)
+        return None
+    if pid == 0:
+        code = 0
+        try:
+            os.close(read_end)
+            start_child(parent)
+            with os.fdopen(write_end, "wb") as out:
+                body(out)
+        except BaseException:
+            code = 1
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    return pid, os.fdopen(read_end, "rb")
+
+
+def _end(pid: int) -> None:
+    """Reap child ``pid``, killing it first if it still runs (a child that has sent all it
+    will is done, or about to be)."""
+    try:
+        os.kill(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    os.waitpid(pid, 0)
+
+
 class Forked:
     """``work()`` run in a forked child while this process goes on; :meth:`result` waits for
     what it returned (None if the child failed: the caller does the work itself). Use it as
@@ -93,34 +134,10 @@ class Forked:
 
     def __init__(self, work: Callable[[], Any]) -> None:
         self._incoming: BinaryIO | None = None
-        self._reaped = True  # until there is a child
-        try:
-            read_end, write_end = os.pipe()
-        except OSError:
-            return  # no descriptor left: no child, and result() says so
-        widen(write_end)
-        parent = os.getpid()
-        try:
-            self._pid = os.fork()
-        except OSError:  # no process left (EAGAIN) or no memory for one
-            os.close(read_end)
-            os.close(write_end)
-            return
-        if self._pid == 0:  # the child: work, send, and never return into the caller
-            code = 0
-            try:
-                os.close(read_end)
-                start_child(parent)
-                value = work()
-                with os.fdopen(write_end, "wb") as out:
-                    write_value(out, value)
-            except BaseException:
-                code = 1
-            finally:
-                os._exit(code)
-        os.close(write_end)
-        self._incoming = os.fdopen(read_end, "rb")
-        self._reaped = False
+        self._pid = 0  # none: no child could be had, and result() says so
+        started = _fork(lambda out: write_value(out, work()))
+        if started is not None:
+            self._pid, self._incoming = started
 
     def result(self) -> Any:
         if self._incoming is None:
@@ -135,14 +152,9 @@ class Forked:
             self._reap()  # it has sent all it will: done, or dead
 
     def _reap(self) -> None:
-        if self._reaped:
-            return
-        self._reaped = True
-        try:
-            os.kill(self._pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        os.waitpid(self._pid, 0)
+        if self._pid:
+            _end(self._pid)
+            self._pid = 0
 
     def __enter__(self) -> Forked:
         return self
@@ -194,7 +206,7 @@ class _Claims:
         return last
 
 
-def run_there(there: Callable[[int], Any], k: int) -> Any:
+def _run_there(there: Callable[[int], Any], k: int) -> Any:
     """Item ``k`` done in the child; None (this process does it) if it fails."""
     try:
         return there(k)
@@ -202,14 +214,12 @@ def run_there(there: Callable[[int], Any], k: int) -> Any:
         return None
 
 
-def _child(count_claims: _Claims, there: Callable[[int], Any], write_end: int, parent: int) -> None:
-    start_child(parent)
+def _child(claims: _Claims, there: Callable[[int], Any], out: BinaryIO) -> None:
     done: list[tuple[int, Any]] = []
-    while (k := count_claims.take(front=False)) is not None:
-        done.append((k, run_there(there, k)))
-    with os.fdopen(write_end, "wb") as out:
-        for k, value in reversed(done):
-            write_value(out, (k, value))
+    while (k := claims.take(front=False)) is not None:
+        done.append((k, _run_there(there, k)))
+    for k, value in reversed(done):
+        write_value(out, (k, value))
 
 
 def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
@@ -224,29 +234,14 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
         return
     try:
         claims = _Claims(count)
-        read_end, write_end = os.pipe()
-    except OSError:  # no shared lock here (no /dev/shm), or no descriptor left: all here
+    except OSError:  # no shared lock here (no /dev/shm): all here
+        started = None
+    else:
+        started = _fork(lambda out: _child(claims, there, out))
+    if started is None:  # no second process: all here
         yield from ((k, None) for k in range(count))
         return
-    widen(write_end)
-    parent = os.getpid()
-    try:
-        pid = os.fork()
-    except OSError:  # no process left (EAGAIN) or no memory for one: all here
-        os.close(read_end)
-        os.close(write_end)
-        yield from ((k, None) for k in range(count))
-        return
-    if pid == 0:  # the child: work, send, and never return into the caller
-        code = 0
-        try:
-            os.close(read_end)
-            _child(claims, there, write_end, parent)
-        except BaseException:
-            code = 1
-        finally:
-            os._exit(code)
-    os.close(write_end)
+    pid, incoming = started
     reaped = False
 
     def alive() -> bool:
@@ -256,9 +251,8 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
         reaped = True
         return False
 
-    finished = False
     try:
-        with os.fdopen(read_end, "rb") as incoming:
+        with incoming:
             mine = 0
             while (k := claims.take(front=True, alive=alive)) is not None:
                 mine = k + 1
@@ -274,12 +268,6 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
                     except LOST:
                         child_alive, value = False, None  # it died: this process does the rest
                 yield k, value
-        finished = True
     finally:
         if not reaped:
-            if not finished:
-                try:
-                    os.kill(pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-            os.waitpid(pid, 0)
+            _end(pid)
