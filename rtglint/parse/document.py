@@ -47,9 +47,8 @@ from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import split
 from rtglint.parse.blocks import BLOCK, ListText, ObjectText, UsesText
 from rtglint.parse.grammars import row_pattern
-from rtglint.parse.polygons import decode_polygons
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
-from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece, decode_rows
+from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece
 from rtglint.parse.shared_lists import Deferred, SharedLists, size_of
 from rtglint.parse.small_lists import Pending, SmallLists, gatherable
 from rtglint.source import SourceText, Span
@@ -431,12 +430,11 @@ class _Builder:
                  counters_on: bool) -> RowTable | PolygonList | Deferred:
         """A list that is not small: decoded now if it is big enough to be split on its own,
         else left to :class:`SharedLists` (``width`` 0: POLYGON)."""
-        size = size_of(pieces, check)
-        if size < split.SPLIT_AT:
-            return self.shared.add(pieces, check, width, max_width, counters_on, size)
-        if width:
-            return decode_rows(pieces, width, counters_on=counters_on, check=check, max_width=max_width)
-        return decode_polygons(pieces, counters_on=counters_on, check=check)
+        deferred = Deferred(pieces, check, width, max_width, counters_on, size_of(pieces, check))
+        if deferred.size >= split.SPLIT_AT:
+            return deferred.decode()
+        self.shared.add(deferred)
+        return deferred
 
     def row_check(self, kind: str, tag: str) -> RowCheck:
         """What the rows of a ``kind`` list must look like (one per kind and tag: the same

@@ -67,11 +67,8 @@ class SharedLists:
     def __init__(self) -> None:
         self.lists: list[Deferred] = []
 
-    def add(self, pieces: Sequence[RowPiece], check: RowCheck, width: int, max_width: int,
-            counters_on: bool, size: int) -> Deferred:
-        deferred = Deferred(pieces, check, width, max_width, counters_on, size)
+    def add(self, deferred: Deferred) -> None:
         self.lists.append(deferred)
-        return deferred
 
     def decode(self) -> None:
         lists = self.lists
