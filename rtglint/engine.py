@@ -178,8 +178,9 @@ def _checked(rules: Sequence[Rule], document: Document, context: RuleContext, *,
     """Each rule with its findings (None: run it here, as the iteration reaches it). For a
     big file the rules are shared out with a forked child (:func:`rtglint.forking.share`):
     it runs rules from the end of the list and sends their findings back; a rule that fails
-    there is run here, where its error is reported."""
-    if not shared or len(rules) < 2 or not forking.usable():
+    there (or every rule, where no child can be had) is run here, where its error is
+    reported."""
+    if not shared or len(rules) < 2:
         for rule in rules:
             yield rule, None
         return

@@ -88,7 +88,10 @@ def read_value(incoming: BinaryIO) -> Any:
 def _fork(body: Callable[[BinaryIO], None]) -> tuple[int, BinaryIO] | None:
     """A child forked to run ``body`` on the write end of a pipe (then it exits, never
     returning into the caller): its pid and the read end here. None where no child can be
-    had (no descriptor left, or fork fails with EAGAIN or ENOMEM): the caller does the work."""
+    had (another thread runs here, no descriptor is left, or fork fails with EAGAIN or ENOMEM):
+    the caller does the work."""
+    if not usable():
+        return None
     try:
         read_end, write_end = os.pipe()
     except OSError:
@@ -130,7 +133,7 @@ class Forked:
     """``work()`` run in a forked child while this process goes on; :meth:`result` waits for
     what it returned (None if the child failed: the caller does the work itself). Use it as
     a context manager: leaving it reaps the child, killing it first if it is still running.
-    Only where :func:`usable` says so."""
+    Where :func:`usable` says no, there is no child and :meth:`result` is None."""
 
     def __init__(self, work: Callable[[], Any]) -> None:
         self._incoming: BinaryIO | None = None
@@ -229,15 +232,18 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
     the back and keeps its values until the two meet, then sends them; an item it failed
     (``there`` raised or returned None), or all the rest if it dies, comes as (k, None).
     Close the iterator when done (``with contextlib.closing``): that reaps the child, or
-    kills it if it is still running. Only where :func:`usable` says so."""
+    kills it if it is still running. Where :func:`usable` says no, every item comes as
+    (k, None)."""
     if count <= 0:
         return
-    try:
-        claims = _Claims(count)
-    except OSError:  # no shared lock here (no /dev/shm): all here
-        started = None
-    else:
-        started = _fork(lambda out: _child(claims, there, out))
+    started = None
+    if usable():
+        try:
+            claims = _Claims(count)
+        except OSError:  # no shared lock here (no /dev/shm)
+            pass
+        else:
+            started = _fork(lambda out: _child(claims, there, out))
     if started is None:  # no second process: all here
         yield from ((k, None) for k in range(count))
         return

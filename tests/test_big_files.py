@@ -501,11 +501,12 @@ def test_a_rule_that_fails_in_the_child_is_run_and_reported_here(tmp_path: Path,
     assert failed.read_text().split(), "the child ran no rule"
 
 
-@pytest.mark.parametrize("trouble", ["fork", "lock"])
+@pytest.mark.parametrize("trouble", ["fork", "lock", "thread"])
 def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                           small_thresholds: None, trouble: str) -> None:
-    """fork() failing (EAGAIN: no process left) or no shared lock (no /dev/shm, as in some
-    containers): the same findings, from this process alone, and no internal error."""
+    """fork() failing (EAGAIN: no process left), no shared lock (no /dev/shm, as in some
+    containers) or another thread running: the same findings, from this process alone, and
+    no internal error."""
     import errno
     import multiprocessing
     import os
@@ -525,9 +526,25 @@ def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkey
 
     if trouble == "fork":
         monkeypatch.setattr(os, "fork", refused)
-    else:
+    elif trouble == "lock":
         context = multiprocessing.get_context("fork")
         monkeypatch.setattr(type(context), "Lock", refused)
+    else:  # another thread runs: forking is not safe, and no one may fork
+        import threading
+
+        def forbidden() -> int:
+            raise AssertionError("forked while another thread runs")  # an internal error
+
+        monkeypatch.setattr(os, "fork", forbidden)
+        done = threading.Event()
+        waiting = threading.Thread(target=done.wait)
+        waiting.start()
+        try:
+            assert _findings(path) == expected
+        finally:
+            done.set()
+            waiting.join()
+        return
     assert _findings(path) == expected
     assert not any(code == "RTG900" for code, _, _ in expected)
 

@@ -72,7 +72,7 @@ class SharedLists:
 
     def decode(self) -> None:
         lists = self.lists
-        if len(lists) < 2 or sum(d.size for d in lists) < SHARE_AT or not forking.usable():
+        if len(lists) < 2 or sum(d.size for d in lists) < SHARE_AT:
             for deferred in lists:
                 deferred.table = deferred.decode()
             return
