@@ -18,7 +18,16 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, BinaryIO
 
 from rtglint.model.finding import Finding, Issue
-from rtglint.source import CHECKPOINT, Buffer, Hollow, SourceText, Span, read_range, release
+from rtglint.source import (
+    CHECKPOINT,
+    Buffer,
+    Hollow,
+    SourceText,
+    Span,
+    count_byte,
+    read_range,
+    release,
+)
 
 if TYPE_CHECKING:
     import numpy as np
@@ -216,7 +225,7 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
     from rtglint import forking
 
     # the child also counts the lines before its half: this process reads a little more
-    half = data.find(b"\n", size * 13 // 25) + 1 if size >= SPLIT_PASS_AT and forking.usable() else 0
+    half = data.find(b"\n", size * 13 // 25) + 1 if size >= SPLIT_PASS_AT else 0
     if not 0 < half < size:
         whole = _pass(data, 0, size, 1)
         return None if whole is None else [whole]
@@ -231,13 +240,8 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
 
 
 def _newlines(data: Buffer, start: int, stop: int) -> int:
-    import numpy as np
-
-    count = 0
-    for position in range(start, stop, PASS_CHUNK):  # numpy: bytes.count is slow on dense newlines
-        raw = read_range(data, position, min(position + PASS_CHUNK, stop))  # pages released
-        count += int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == 10))
-    return count
+    return sum(count_byte(read_range(data, position, min(position + PASS_CHUNK, stop)), 10)
+               for position in range(start, stop, PASS_CHUNK))
 
 
 def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:

@@ -95,6 +95,14 @@ def give_back() -> None:
         trim(0)
 
 
+def count_byte(raw: bytes, byte: int) -> int:
+    """How many times ``byte`` occurs in ``raw`` (a compare and a count with numpy: faster
+    than ``bytes.count`` where the byte is frequent, as newlines are)."""
+    import numpy as np
+
+    return int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == byte))
+
+
 def read_range(data: Buffer, start: int, end: int) -> bytes:
     """A copy of ``data[start:end]``, releasing the pages it came from."""
     chunk = data[start:end]

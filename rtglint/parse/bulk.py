@@ -76,12 +76,6 @@ def scan(raw: bytes) -> BlockTokens:
     return BlockTokens(data, starts, ends, line, rows, row_of, per_row, first)
 
 
-def count_byte(raw: bytes, byte: int) -> int:
-    """How many times ``byte`` occurs in ``raw`` (a compare and a count: faster than
-    ``bytes.count`` where the byte is frequent, as newlines are)."""
-    return int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == byte))
-
-
 def tokens_per_line(raw: bytes) -> np.ndarray:
     """How many white-space-separated tokens each line of ``raw`` holds (a last line without
     its newline included), without finding where they are: cheaper than :func:`scan`."""

@@ -25,7 +25,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import bulk, messages, split
-from rtglint.source import Buffer, SourceText, Span, give_back, read_range, release
+from rtglint.source import Buffer, SourceText, Span, count_byte, give_back, read_range, release
 
 INT32_MAX = 2**31 - 1
 _NUMERIC_BYTES = bulk.byte_table(b"0123456789.+-eE \t\r\n")
@@ -106,7 +106,7 @@ def chunks(pieces: Sequence[RowPiece], size: int | None = None) -> Iterator[RowP
                 end = stop if cut < 0 else cut + 1
                 raw = read_range(data, start, end)
                 yield RowPiece("", line, False, 0, -1, raw)
-                line += bulk.count_byte(raw, 10)
+                line += count_byte(raw, 10)
                 start = end
             continue
         if piece.bad or piece.stop - piece.start <= size:

@@ -21,8 +21,7 @@ import numpy as np
 
 from rtglint import forking
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-from rtglint.parse import bulk
-from rtglint.source import Buffer, read_range
+from rtglint.source import Buffer, count_byte, read_range
 
 SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
@@ -68,7 +67,7 @@ def _decode_there(data: Buffer, chunk: tuple[int, int],
     """Chunk ``chunk`` decoded in the child: (its newlines, the packed result), or None."""
     raw = read_range(data, *chunk)
     result = decode(raw)
-    return None if result is None else (bulk.count_byte(raw, 10), pack(result))
+    return None if result is None else (count_byte(raw, 10), pack(result))
 
 
 def results(data: Buffer, chunks: Sequence[tuple[int, int]],
@@ -84,4 +83,4 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
                 yield None, unpack(packed), newlines
                 continue
             raw = read_range(data, *chunks[k])
-            yield raw, None, bulk.count_byte(raw, 10)
+            yield raw, None, count_byte(raw, 10)
