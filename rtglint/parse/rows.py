@@ -440,9 +440,7 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
         is_value = position >= 0
         values = np.full((rows, max_width), np.nan, dtype=numbers.dtype)
         values[tokens.row_of[is_value], position[is_value]] = numbers[is_value]
-    elif int(per_row.min()) == max_width == int(per_row.max()):
-        values = numbers.reshape(rows, max_width)  # every row full: the numbers as they are
-    else:
+    else:  # (every row full and uncounted: _full_rows has taken the block)
         position = np.arange(tokens.count) - tokens.first[tokens.row_of]
         values = np.full((rows, max_width), np.nan, dtype=numbers.dtype)
         values[tokens.row_of, position] = numbers
