@@ -383,45 +383,7 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     marks = np.flatnonzero(negative)
     if values.size != tokens + ends or marks.size != letters.size + ends:
         return None  # never expected: each token one value, each line end one marker
-    kind = -values[marks]
-    numbers = values[~negative]
-    if numbers.size == 0 or int(numbers.max()) > INT32_MAX:
-        return None  # RTG106 row by row (or no number at all)
-    before_mark = np.diff(marks, prepend=-1) - 1  # numbers just before each marker
-    opener = np.empty_like(kind)  # what the numbers before each marker follow
-    opener[0] = _LINE_END
-    opener[1:] = kind[:-1]
-    tag = kind != _LINE_END
-    # in each line the tags rise strictly (so none twice) and the first is v, after at most
-    # two integers; a line that is not blank has its v
-    follows_tag = opener != _LINE_END
-    if (follows_tag & (kind <= opener)).any():
-        return None
-    starts_line = ~follows_tag
-    if (starts_line & (before_mark > 2)).any():
-        return None
-    if (starts_line & ~tag & (before_mark > 0)).any() or (starts_line & tag & (kind != _V)).any():
-        return None  # integers without v, or a line that starts with n or t
-    line_of = np.cumsum(~tag) - ~tag  # the block line of each marker
-    has_row = starts_line & tag  # the v of each row
-    row_lines = line_of[has_row]
-    rows = int(row_lines.size)
-    row_of_mark = np.cumsum(has_row) - 1  # each marker's row (-1: a blank line before any)
-    group = np.where(follows_tag, opener, _LEAD)
-    seen = np.bincount(row_of_mark[tag] * 7 + kind[tag], minlength=rows * 7).reshape(rows, 7)
-    numbered = before_mark > 0
-    per_group = np.bincount(row_of_mark[numbered] * 7 + group[numbered], weights=before_mark[numbered],
-                            minlength=rows * 7).astype(np.int64).reshape(rows, 7)
-    per_row = np.bincount(row_of_mark[numbered], weights=before_mark[numbered], minlength=rows).astype(np.int64)
-    if (per_row == 0).any():
-        return None  # a row of tags alone: the token path places it
-    first = np.zeros(rows, dtype=np.int64)
-    np.cumsum(per_row[:-1], out=first[1:])
-    # the row of each number is asked for only where rows have leading integers
-    row_of = np.repeat(np.arange(rows), per_row) if per_group[:, _LEAD].any() else None
-    layout = _Layout(row_lines, row_of, first, int(numbers.size))
-    number_group = np.repeat(group, before_mark)
-    return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on)
+    return _polygons_from_markers(piece, -values[marks], marks, values[~negative], counters_on, Dialect.RTG20)
 
 
 # --- polygon blocks with tails (rtg18's N, T, C and RGB; PowerAnimator's N) ------------------
@@ -549,11 +511,23 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
     kind = _TAIL_KIND[code]
     if (kind < 0).any():
         return None
-    numbers = values[~marked]
+    return _polygons_from_markers(piece, kind, marks, values[~marked], counters_on, dialect, code)
+
+
+def _polygons_from_markers(piece: RowPiece, kind: np.ndarray, marks: np.ndarray, numbers: np.ndarray,
+                           counters_on: bool, dialect: Dialect, code: np.ndarray | None = None
+                           ) -> PolygonList | None:
+    """The polygon list of a block read through markers (:func:`_plain_polygons`,
+    :func:`_tailed_polygons`): ``kind`` of each marker (a tag, or ``_LINE_END``), their
+    places ``marks`` among the values, the other values ``numbers``, and (tails) each
+    marker's ``code`` (8: RGB). None for any row the token path must look at: tags out of
+    the manual's order or twice, no ``v`` first, more than two leading integers, integers
+    without a tag, a tail in the wrong dialect or with the wrong count, an integer past 32
+    bits, a row of tags alone."""
     if not numbers.size:
         return None
-    before_mark = np.diff(marks, prepend=-1) - 1
-    opener = np.empty_like(kind)
+    before_mark = np.diff(marks, prepend=-1) - 1  # numbers just before each marker
+    opener = np.empty_like(kind)  # what the numbers before each marker follow
     opener[0] = _LINE_END
     opener[1:] = kind[:-1]
     tag = kind != _LINE_END
@@ -566,14 +540,14 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
     if (starts_line & (before_mark > 2)).any():
         return None
     if (starts_line & ~tag & (before_mark > 0)).any() or (starts_line & tag & (kind != _V)).any():
-        return None
+        return None  # integers without v, or a line that starts with another tag
     if dialect is not Dialect.RTG18 and (tag & (kind >= _TEXTURE)).any():
         return None  # rtg18 tails in another dialect: RTG407, row by row
-    has_row = starts_line & tag
-    line_of = np.cumsum(~tag) - ~tag
+    has_row = starts_line & tag  # the v of each row
+    line_of = np.cumsum(~tag) - ~tag  # the block line of each marker
     row_lines = line_of[has_row]
     rows = int(row_lines.size)
-    row_of_mark = np.cumsum(has_row) - 1
+    row_of_mark = np.cumsum(has_row) - 1  # each marker's row (-1: a blank line before any)
     group = np.where(follows_tag, opener, _LEAD)
     seen = np.bincount(row_of_mark[tag] * 7 + kind[tag], minlength=rows * 7).reshape(rows, 7)
     if (seen > 1).any():
@@ -584,21 +558,25 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
     for tail, need in _TAIL_NEED:
         if ((seen[:, tail] == 1) & (per_group[:, tail] != need)).any():
             return None
-    per_row = per_group.sum(axis=1)
+    per_row = np.bincount(row_of_mark[numbered], weights=before_mark[numbered], minlength=rows).astype(np.int64)
     if (per_row == 0).any():
-        return None
+        return None  # a row of tags alone: the token path places it
     number_group = np.repeat(group, before_mark)
-    integral = (number_group != _NORMAL) & (number_group != _COLOR)
-    if (np.abs(numbers[integral]) > INT32_MAX).any():
+    reals = bool((seen[:, _NORMAL] | seen[:, _COLOR]).any())
+    integers = numbers[(number_group != _NORMAL) & (number_group != _COLOR)] if reals else numbers
+    if integers.size and (int(integers.max()) > INT32_MAX or int(integers.min()) < -INT32_MAX):
         return None  # RTG106, row by row
     first = np.zeros(rows, dtype=np.int64)
     np.cumsum(per_row[:-1], out=first[1:])
-    row_of = np.repeat(np.arange(rows), per_row)
+    # the row of each number is asked for only where rows have leading integers
+    row_of = np.repeat(np.arange(rows), per_row) if per_group[:, _LEAD].any() else None
     layout = _Layout(row_lines, row_of, first, int(numbers.size))
-    colour_tag = np.zeros(rows, dtype=np.int8)
-    tail_order = np.zeros(rows, dtype=np.int8)
+    colours = None
     colour = kind == _COLOR
     if colour.any():
+        assert code is not None
+        colour_tag = np.zeros(rows, dtype=np.int8)
+        tail_order = np.zeros(rows, dtype=np.int8)
         colour_tag[row_of_mark[colour]] = np.where(code[colour] == 8, 2, 1)
         texture = kind == _TEXTURE
         colour_at = np.full(rows, -1, dtype=np.int64)
@@ -607,8 +585,9 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
         texture_at[row_of_mark[texture]] = np.flatnonzero(texture)
         both = (colour_at >= 0) & (texture_at >= 0)
         tail_order[both] = (colour_at[both] < texture_at[both]).astype(np.int8)
+        colours = (colour_tag, tail_order)
     return _polygons_from_tokens(piece, layout, number_group, numbers, seen, per_group, counters_on,
-                                 colours=(colour_tag, tail_order))
+                                 colours=colours)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
