@@ -34,6 +34,7 @@ from rtglint.parse.rows import (
     _add_columns,
     _Column,
     _constant,
+    _decimals,
     _decoded,
     _fromstring,
     _fromstring_integers,
@@ -404,18 +405,7 @@ def _tail_decimals(raw: bytes, data: np.ndarray) -> int | None:
     if b"e" in raw or b"E" in raw:
         return None
     dots = np.flatnonzero(data == 46)
-    if not dots.size:
-        return 0
-    blank = np.flatnonzero(data[dots[0] + 1 : dots[0] + 17] <= 32)
-    decimals = int(blank[0]) if blank.size else 0
-    if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
-        return None
-    if not (data[dots + decimals + 1] <= 32).all():
-        return None
-    for k in range(1, decimals + 1):
-        if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
-            return None
-    return decimals
+    return _decimals(data, dots) if dots.size else 0
 
 
 def _real_numbers(data: np.ndarray, values: np.ndarray, starts: np.ndarray, newlines: np.ndarray,

@@ -470,31 +470,39 @@ def _narrowed(numbers: np.ndarray, dtype: type[np.floating]) -> np.ndarray:
 _POWERS_OF_TEN = tuple(10.0**k for k in range(16))  # exact in float64 up to 10**22
 
 
+def _decimals(data: np.ndarray, dots: np.ndarray) -> int | None:
+    """The number of decimals (1 to 15) that follow every point at ``dots`` (at least one)
+    in ``data``, or None unless every point is followed by that many digits and then a
+    blank: so each point is the last of its token, at the same place from its end."""
+    blank = np.flatnonzero(data[dots[0] + 1 : dots[0] + 17] <= 32)
+    decimals = int(blank[0]) if blank.size else 0
+    if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
+        return None
+    if not (data[dots + decimals + 1] <= 32).all():
+        return None
+    for k in range(1, decimals + 1):
+        if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
+            return None
+    return decimals
+
+
 def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
     """The ``count`` numbers of ``raw`` when every one is written ``[-]digits.digits`` with
     the same number ``k`` of decimals and no exponent (printf's ``%f``, as exporters write
     them), read as integers with the point left out and divided by 10**k: for an integer
     below 2**53 that division is correctly rounded, so each value is the one ``strtod``
     gives, to the bit (negative zeros included). Twice as fast as the float parser; None
-    for any other block."""
+    for any other block. (As many points as numbers, each the last of its token: one per
+    number.)"""
     if b"e" in raw or b"E" in raw or b"+" in raw or not raw.endswith(b"\n"):
         return None
     data = np.frombuffer(raw, dtype=np.uint8)
     dots = np.flatnonzero(data == 46)
     if dots.size != count or not count:
         return None
-    after = data[dots[0] + 1 : dots[0] + 17]
-    blank = np.flatnonzero(after <= 32)
-    decimals = int(blank[0]) if blank.size else 0
-    if not 1 <= decimals < len(_POWERS_OF_TEN):
+    decimals = _decimals(data, dots)
+    if decimals is None:
         return None
-    # every point is followed by exactly `decimals` digits and then a blank: one point per
-    # token (as many points as tokens, each at the same place from its token's end)
-    if int(dots[-1]) + decimals + 1 >= data.size or not (data[dots + decimals + 1] <= 32).all():
-        return None
-    for k in range(1, decimals + 1):
-        if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
-            return None
     integers = _fromstring_integers(raw.translate(None, b"."))
     if integers is None or integers.size != count or int(np.abs(integers).max()) >= 1 << 53:
         return None
