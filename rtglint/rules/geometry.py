@@ -290,22 +290,20 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     for batch in row_batches(doc, "normal"):
         rows = batch.rows
         found, lengths = _off_unit(rows.values[:, :3], rows.valid)
-        length_of = dict(zip(found.tolist(), lengths.tolist(), strict=True))
-        for obj, row, at in batch.locate(found):
+        for (obj, row, at), length in zip(batch.locate(found), lengths.tolist(), strict=True):
             yield Finding(_row_values_span(doc, rows, at),
                           {"what": f"NORMAL row {row}", "object": _object_name(obj),
-                           "length": _number(length_of[at])},
+                           "length": _number(length)},
                           pointer=pointer("objects", obj.index, "normals", row))
     for polygon_batch in polygon_batches(doc):
         polygons = polygon_batch.rows
         if not polygons.has_normal.any():
             continue
         found, lengths = _off_unit(polygons.normal, polygons.valid & polygons.has_normal)
-        length_of = dict(zip(found.tolist(), lengths.tolist(), strict=True))
-        for obj, row, at in polygon_batch.locate(found):
+        for (obj, row, at), length in zip(polygon_batch.locate(found), lengths.tolist(), strict=True):
             yield Finding(_polygon_tail_span(doc, polygons, at, "N"),
                           {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
-                           "length": _number(length_of[at])},
+                           "length": _number(length)},
                           pointer=pointer("objects", obj.index, "polygons", row))
 
 
