@@ -137,10 +137,12 @@ class Forked:
 
     def __init__(self, work: Callable[[], Any]) -> None:
         self._incoming: BinaryIO | None = None
-        self._pid = 0  # none: no child could be had, and result() says so
+        self._pid = 0
+        self._reaped = True  # until there is a child (none could be had: result() is None)
         started = _fork(lambda out: write_value(out, work()))
         if started is not None:
             self._pid, self._incoming = started
+            self._reaped = False
 
     def result(self) -> Any:
         if self._incoming is None:
@@ -155,9 +157,9 @@ class Forked:
             self._reap()  # it has sent all it will: done, or dead
 
     def _reap(self) -> None:
-        if self._pid:
+        if not self._reaped:
+            self._reaped = True
             _end(self._pid)
-            self._pid = 0
 
     def __enter__(self) -> Forked:
         return self
