@@ -24,7 +24,6 @@ from rtglint.source import (
     Hollow,
     SourceText,
     Span,
-    count_byte,
     read_range,
     release,
 )
@@ -198,7 +197,7 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     pieces.append(data[at:size].decode("latin-1"))
     release(data, 0, size)
     source = SourceText("".join(pieces), path, data=data, hollows=records,
-                        checkpoints=np.concatenate([part.checkpoints for part in passes]))
+                        checkpoints=[(part.first_line, part.checkpoints) for part in passes])
     return DecodedText(source, [])
 
 
@@ -213,6 +212,14 @@ class _Pass:
     carriage_returns: int
     crlf: int
     lines: int
+    first_line: int  # the number of the range's first line (its checkpoints count from it)
+
+    def after(self, lines: int) -> _Pass:
+        """The same pass, for a range that starts ``lines`` lines further on."""
+        tags = self.tags.copy()
+        tags[:, 1] += lines
+        return _Pass(tags, self.checkpoints, self.carriage_returns, self.crlf, self.lines,
+                     self.first_line + lines)
 
 
 SPLIT_PASS_AT = 1 << 25  # files from 32 MiB on are read by two processes, half each
@@ -220,28 +227,23 @@ SPLIT_PASS_AT = 1 << 25  # files from 32 MiB on are read by two processes, half 
 
 def _passes(data: Buffer, size: int) -> list[_Pass] | None:
     """The reading pass over the whole file (None: a byte that is not plain text). A big
-    file's second half is read by a forked child (:mod:`rtglint.forking`) meanwhile;
-    if the child fails, this process reads that half as well."""
+    file's second half is read by a forked child (:mod:`rtglint.forking`) meanwhile, its
+    lines numbered from 1 (it cannot know how many lines the first half holds) and moved
+    on here; if the child fails, this process reads that half as well."""
     from rtglint import forking
 
-    # the child also counts the lines before its half: this process reads a little more
-    half = data.find(b"\n", size * 13 // 25) + 1 if size >= SPLIT_PASS_AT else 0
+    half = data.find(b"\n", size // 2) + 1 if size >= SPLIT_PASS_AT else 0
     if not 0 < half < size:
         whole = _pass(data, 0, size, 1)
         return None if whole is None else [whole]
-    with forking.Forked(lambda: _pass(data, half, size, 1 + _newlines(data, 0, half)) or False) as child:
+    with forking.Forked(lambda: _pass(data, half, size, 1) or False) as child:
         first = _pass(data, 0, half, 1)
         if first is None:
             return None
         second = child.result()
     if second is None:  # the child failed
-        second = _pass(data, half, size, 1 + first.lines)
-    return [first, second] if second else None
-
-
-def _newlines(data: Buffer, start: int, stop: int) -> int:
-    return sum(count_byte(read_range(data, position, min(position + PASS_CHUNK, stop)), 10)
-               for position in range(start, stop, PASS_CHUNK))
+        second = _pass(data, half, size, 1)
+    return [first, second.after(first.lines)] if second else None
 
 
 def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
@@ -276,7 +278,7 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
         line += starts.size
         position = end
     return _Pass(np.concatenate(tags), np.concatenate(checkpoints) if checkpoints else np.zeros(0, np.int64),
-                 carriage_returns, crlf, line - first_line)
+                 carriage_returns, crlf, line - first_line, first_line)
 
 
 def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarray:

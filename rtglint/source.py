@@ -117,13 +117,16 @@ class SourceText:
                  "_hollow_starts", "_hollow_ends", "_shift", "_hidden")
 
     def __init__(self, text: str, path: str = "<string>", *, data: Buffer | None = None,
-                 hollows: Sequence[Hollow] = (), checkpoints: np.ndarray | None = None) -> None:
+                 hollows: Sequence[Hollow] = (),
+                 checkpoints: Sequence[tuple[int, np.ndarray]] = ()) -> None:
         self.text = text
         self.path = path
         self._starts: np.ndarray | None = None
         self.data = data if hollows else None
         self.hollows = tuple(hollows)
-        self._checkpoints = checkpoints
+        # the start of every CHECKPOINT-th line, in runs: (the number of a run's first line,
+        # the offsets of that line and of every CHECKPOINT-th line after it)
+        self._checkpoints = tuple(checkpoints)
         self._claimed: set[int] = set()
         self._hollow_starts = [h.text_start for h in self.hollows]
         self._hollow_ends = [h.text_end for h in self.hollows]
@@ -166,13 +169,17 @@ class SourceText:
         return SourceText(text, self.path)
 
     def _file_line(self, line: int) -> str:
-        assert self._checkpoints is not None and self.data is not None
-        index = (line - 1) // CHECKPOINT
-        if not 0 <= index < len(self._checkpoints) or line < 1:
+        assert self.data is not None
+        run = bisect.bisect_right([first for first, _ in self._checkpoints], line) - 1
+        if run < 0:
+            return ""
+        first, offsets = self._checkpoints[run]
+        index = (line - first) // CHECKPOINT
+        if not 0 <= index < len(offsets):
             return ""
         data = self.data
-        start = int(self._checkpoints[index])
-        for _ in range((line - 1) % CHECKPOINT):
+        start = int(offsets[index])
+        for _ in range((line - first) % CHECKPOINT):
             start = data.find(b"\n", start) + 1
             if start <= 0 or start >= len(data):
                 return ""
@@ -182,7 +189,7 @@ class SourceText:
         text = data[start:end].decode("latin-1").rstrip("\r")
         # the pages read, and those the kernel mapped around them (a large folio of the page
         # cache is mapped whole): the file's pages never pile up in the resident size
-        release(data, max(0, int(self._checkpoints[index]) - _AROUND), min(len(data), end + _AROUND))
+        release(data, max(0, int(offsets[index]) - _AROUND), min(len(data), end + _AROUND))
         return text
 
     # -- line index -----------------------------------------------------------------------

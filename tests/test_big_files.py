@@ -107,8 +107,9 @@ def _read(path: Path) -> tuple[object, ...]:
     issues = [(issue.code, issue.finding.span) for issue in decoded.issues]
     if source is None:
         return None, issues
-    checkpoints = None if source._checkpoints is None else source._checkpoints.tolist()
-    return source.text, source.hollows, checkpoints, issues
+    lines = source.text.count("\n") + sum(hollow.hidden for hollow in source.hollows)
+    # every line as read back through the checkpoints (one more: past the end)
+    return source.text, source.hollows, [source.line_text(k) for k in range(1, lines + 2)], issues
 
 
 @pytest.mark.parametrize("name", ["clean", "findings", "stray_tag", "crlf", "mixed", "control"])
@@ -148,14 +149,14 @@ def test_a_reading_pass_child_that_fails_leaves_its_half_to_this_process(
     one = _read(path)
     monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
     parent = os.getpid()
-    real = reading._newlines
+    real = reading._pass
 
-    def dying(*args: object) -> int:
+    def dying(*args: object) -> object:
         if os.getpid() != parent:
             os._exit(3)
         return real(*args)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(reading, "_newlines", dying)
+    monkeypatch.setattr(reading, "_pass", dying)
     assert _read(path) == one
 
 
