@@ -53,16 +53,56 @@ def widen(pipe: int) -> None:
         pass  # the default size works, a little slower
 
 
-def write_value(out: BinaryIO, value: Any) -> None:
-    """``value`` pickled, its arrays' buffers written raw after it (no copy into the pickle)."""
+_MAP_NORESERVE = 0x4000  # Linux: virtual room only; a page is taken when the child writes it
+
+
+class Arena:
+    """Memory shared with a child (made before the fork), which the child writes its arrays'
+    bytes into while it works, as many as fit: they reach this process without the pipe,
+    one copy instead of two, and this process reads them where they are. Only the child
+    places buffers (:meth:`place`); the place of each is sent with the value's pickle."""
+
+    def __init__(self, size: int) -> None:
+        import mmap
+
+        flags = mmap.MAP_SHARED | (_MAP_NORESERVE if sys.platform.startswith("linux") else 0)
+        self.memory = mmap.mmap(-1, max(size, 1), flags=flags)
+        self.used = 0
+
+    def place(self, view: memoryview) -> int:
+        """Where ``view``'s bytes now stand in the arena (-1: they do not fit)."""
+        at = (self.used + 63) & ~63  # aligned, as numpy's own buffers are
+        if at + view.nbytes > len(self.memory):
+            return -1
+        self.memory[at : at + view.nbytes] = view
+        self.used = at + view.nbytes
+        return at
+
+    def view(self, at: int, size: int) -> memoryview:
+        return memoryview(self.memory)[at : at + size]
+
+
+def encode_value(value: Any, arena: Arena | None = None) -> list[bytes | memoryview]:
+    """``value`` pickled, its arrays' buffers raw after it (no copy into the pickle), or in
+    ``arena`` where they fit: the parts to write, in order."""
     buffers: list[pickle.PickleBuffer] = []
     meta = pickle.dumps(value, protocol=5, buffer_callback=buffers.append)
     views = [buffer.raw() for buffer in buffers]
-    out.write(_HEADER.pack(len(meta), len(views)))
-    out.write(struct.pack(f"<{len(views)}q", *(view.nbytes for view in views)))
-    out.write(meta)
-    for view in views:
-        out.write(view)
+    places = [-1 if arena is None else arena.place(view) for view in views]
+    sent = [view for view, at in zip(views, places, strict=True) if at < 0]
+    places_and_sizes = [number for at, view in zip(places, views, strict=True) for number in (at, view.nbytes)]
+    return [_HEADER.pack(len(meta), len(views)), struct.pack(f"<{2 * len(views)}q", *places_and_sizes),
+            meta, *sent]
+
+
+def write_value(out: BinaryIO, value: Any, arena: Arena | None = None) -> None:
+    """``value`` written as :func:`encode_value` gives it."""
+    write_parts(out, encode_value(value, arena))
+
+
+def write_parts(out: BinaryIO, parts: list[bytes | memoryview]) -> None:
+    for part in parts:
+        out.write(part)
 
 
 def _read_exactly(incoming: BinaryIO, size: int) -> bytearray:
@@ -77,11 +117,20 @@ def _read_exactly(incoming: BinaryIO, size: int) -> bytearray:
     return buffer
 
 
-def read_value(incoming: BinaryIO) -> Any:
+def read_value(incoming: BinaryIO, arena: Arena | None = None) -> Any:
+    """A value :func:`write_value` wrote; its buffers placed in ``arena`` are read there (no
+    copy: the arrays stand in the arena)."""
     meta_size, count = _HEADER.unpack(_read_exactly(incoming, _HEADER.size))
-    sizes = struct.unpack(f"<{count}q", _read_exactly(incoming, 8 * count)) if count else ()
+    places = struct.unpack(f"<{2 * count}q", _read_exactly(incoming, 16 * count)) if count else ()
     meta = _read_exactly(incoming, meta_size)
-    buffers = [_read_exactly(incoming, size) for size in sizes]
+    buffers: list[bytearray | memoryview] = []
+    for at, size in zip(places[0::2], places[1::2], strict=True):
+        if at < 0:
+            buffers.append(_read_exactly(incoming, size))
+        elif arena is None or at + size > len(arena.memory):
+            raise ValueError("a buffer placed outside the arena")
+        else:
+            buffers.append(arena.view(at, size))
     return pickle.loads(meta, buffers=buffers)
 
 
@@ -219,15 +268,27 @@ def _run_there(there: Callable[[int], Any], k: int) -> Any:
         return None
 
 
-def _child(claims: _Claims, there: Callable[[int], Any], out: BinaryIO) -> None:
-    done: list[tuple[int, Any]] = []
-    while (k := claims.take(front=False)) is not None:
-        done.append((k, _run_there(there, k)))
-    for k, value in reversed(done):
-        write_value(out, (k, value))
+def _child(claims: _Claims, there: Callable[[int], Any], out: BinaryIO, arena: Arena | None) -> None:
+    done: list[list[bytes | memoryview]] = []  # each item encoded as it is done: its arrays
+    while (k := claims.take(front=False)) is not None:  # go to the arena meanwhile
+        done.append(encode_value((k, _run_there(there, k)), arena))
+    for parts in reversed(done):
+        write_parts(out, parts)
 
 
-def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
+def _arena(size: int) -> Arena | None:
+    if size <= 0:
+        return None
+    try:
+        return Arena(min(size, ARENA_LIMIT))
+    except (OSError, ValueError, OverflowError):  # no room: through the pipe, as ever
+        return None
+
+
+ARENA_LIMIT = 1 << 30  # the most shared memory one share reserves (what does not fit is piped)
+
+
+def share(count: int, there: Callable[[int], Any], arena: int = 0) -> Iterator[tuple[int, Any]]:
     """Items ``0 … count-1`` shared out with a forked child: in order of ``k``, (k, None)
     for each item this process must do itself (as the iteration reaches it), and (k, the
     value ``there(k)`` returned in the child) for the others. The child takes items from
@@ -235,17 +296,20 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
     (``there`` raised or returned None), or all the rest if it dies, comes as (k, None).
     Close the iterator when done (``with contextlib.closing``): that reaps the child, or
     kills it if it is still running. Where :func:`usable` says no, every item comes as
-    (k, None)."""
+    (k, None). ``arena``: the bytes of shared memory to reserve for the child's arrays
+    (:class:`Arena`; at most :data:`ARENA_LIMIT`), so that they need not pass the pipe."""
     if count <= 0:
         return
     started = None
+    memory: Arena | None = None
     if usable():
         try:
             claims = _Claims(count)
         except OSError:  # no shared lock here (no /dev/shm)
             pass
         else:
-            started = _fork(lambda out: _child(claims, there, out))
+            memory = _arena(arena)
+            started = _fork(lambda out: _child(claims, there, out, memory))
     if started is None:  # no second process: all here
         yield from ((k, None) for k in range(count))
         return
@@ -270,7 +334,7 @@ def share(count: int, there: Callable[[int], Any]) -> Iterator[tuple[int, Any]]:
                 value = None
                 if child_alive:
                     try:
-                        got, value = read_value(incoming)
+                        got, value = read_value(incoming, memory)
                         if got != k:
                             raise EOFError("the child sent its items out of order")
                     except LOST:

@@ -180,6 +180,62 @@ def test_forked_work_comes_back_or_comes_back_none() -> None:
         os.waitpid(child._pid, os.WNOHANG)
 
 
+
+def _share_arrays(count: int, room: int) -> list[tuple[int, object]]:
+    """``forking.share`` of items whose values are arrays of 8 kB and more; this process
+    takes its items slowly, so that the child takes some."""
+    import time
+    from contextlib import closing
+
+    from rtglint import forking
+
+    got = []
+    with closing(forking.share(count, lambda k: (k, np.full(1000 + k, k, dtype=np.float64)), room)) as shared:
+        for k, value in shared:
+            if value is None:
+                time.sleep(0.005)
+            got.append((k, value))
+    return got
+
+
+@pytest.mark.parametrize("room", [0, 1 << 20, 20_000])  # the pipe; all in the arena; some in each
+def test_a_childs_arrays_come_through_the_arena_or_the_pipe_alike(room: int) -> None:
+    got = _share_arrays(40, room)
+    assert [k for k, _ in got] == list(range(40))
+    from_child = [(k, value) for k, value in got if value is not None]
+    assert from_child, "the child took no item"
+    for k, (same, array) in from_child:  # type: ignore[misc]
+        assert same == k and np.array_equal(array, np.full(1000 + k, k, dtype=np.float64))
+    # an array read in the arena stands there (its base is a view of it); one from the pipe
+    # stands in the bytes read
+    def owner(array: np.ndarray) -> object:
+        while isinstance(array.base, np.ndarray):
+            array = array.base
+        return array.base
+
+    import mmap
+
+    in_arena = sum(isinstance(getattr(owner(array), "obj", None), mmap.mmap)
+                   for _, (_, array) in from_child)  # type: ignore[misc]
+    if room == 0:
+        assert in_arena == 0
+    elif room == 1 << 20:
+        assert in_arena == len(from_child)
+    else:  # 20 kB holds two arrays of 8 kB: the rest came through the pipe
+        assert 0 < in_arena < len(from_child)
+
+
+def test_an_arena_that_cannot_be_had_leaves_the_pipe(monkeypatch: pytest.MonkeyPatch) -> None:
+    from rtglint import forking
+
+    def refused(size: int) -> None:
+        raise OSError("no shared memory")
+
+    monkeypatch.setattr(forking, "Arena", refused)
+    got = _share_arrays(10, 1 << 20)
+    assert [k for k, _ in got] == list(range(10))
+    assert all(value is None or np.array_equal(value[1], np.full(1000 + k, k)) for k, value in got)
+
 def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresholds: None) -> None:
     from rtglint.dialect import Dialect, Profile
     from rtglint.parse.document import parse_document
@@ -344,11 +400,11 @@ def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     real_read = forking.read_value
     seen = [0]
 
-    def interrupted(incoming):  # type: ignore[no-untyped-def]
+    def interrupted(incoming, *arena):  # type: ignore[no-untyped-def]
         seen[0] += 1
         if seen[0] == 2:
             raise KeyboardInterrupt
-        return real_read(incoming)
+        return real_read(incoming, *arena)
 
     monkeypatch.setattr(forking, "read_value", interrupted)
     with pytest.raises(KeyboardInterrupt):
@@ -410,9 +466,9 @@ def _count_shares(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     shares: list[int] = []
     real = forking.share
 
-    def counted(count, there):  # type: ignore[no-untyped-def]
+    def counted(count, there, *arena):  # type: ignore[no-untyped-def]
         shares.append(count)
-        return real(count, there)
+        return real(count, there, *arena)
 
     monkeypatch.setattr(forking, "share", counted)
     return shares

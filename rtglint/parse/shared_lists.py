@@ -76,7 +76,8 @@ class SharedLists:
             for deferred in lists:
                 deferred.table = deferred.decode()
             return
-        with closing(forking.share(len(lists), lambda k: _there(lists[k]))) as shared:
+        room = split.ARENA_PER_BYTE * sum(d.size for d in lists)
+        with closing(forking.share(len(lists), lambda k: _there(lists[k]), room)) as shared:
             for k, value in shared:
                 deferred = lists[k]
                 if value is None:

@@ -27,6 +27,9 @@ SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
 
 Decoded = RowTable | PolygonList
+# shared memory reserved for the child's arrays, per byte of rows: a row's arrays take up to
+# about five times its text (``0 0 0`` as three float64 and a line number); beyond, the pipe
+ARENA_PER_BYTE = 6
 
 
 def bounds(data: Buffer, start: int, stop: int, size: int) -> list[tuple[int, int]]:
@@ -76,7 +79,8 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
     (None, the child's result with lines counted from the chunk's start, newlines). A chunk
     the child did not decode comes as its bytes. Close the iterator when done (``with
     contextlib.closing``): that reaps the child, or kills it if it is still running."""
-    with closing(forking.share(len(chunks), lambda k: _decode_there(data, chunks[k], decode))) as shared:
+    room = ARENA_PER_BYTE * sum(end - start for start, end in chunks)
+    with closing(forking.share(len(chunks), lambda k: _decode_there(data, chunks[k], decode), room)) as shared:
         for k, value in shared:
             if value is not None:
                 newlines, packed = value
