@@ -363,3 +363,93 @@ def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: 
                 a, b = np.ascontiguousarray(left), np.ascontiguousarray(right)
                 assert a.shape == b.shape and a.tobytes() == b.astype(a.dtype).tobytes(), (field.name, block)
     assert fixed_point > 100  # the integer reading of the reals was exercised
+
+
+FIXED_ROWS = "".join(f"  {i * 0.5:f} {-i / 7:f} {(i % 11) - 5:f}\r\n" for i in range(300))
+# rows the fixed-point block path must take alike, or leave to the path before it
+FIXED_EDGE_ROWS = [
+    "  1.000000 2.000000 3.000000", "-1.000000 -0.000000 -2.500000", "  .500000 -.500000 1.000000",
+    "\t1.000000\t2.000000 3.000000  ", "  1.       2.000000 3.000000", "  1.00 0000 2.000000 3.000000",
+    "  1.000000.000000 2.000000", "  5 1.000000 2.000000", "  --1.000000 2.000000 3.000000",
+    "  1.000-00 2.000000 3.000000", "  1.000000- 2.000000 3.000000", "  - 1.000000 2.000000 3.000000",
+    "  1.000000 2.000000", "  1.000000 2.000000 3.000000 4.000000", "", "   ", "  1.0000000 2.000000 3.000000",
+    "  1.00000 2.000000 3.000000", "  1.000000 2.000000 3.000000e", "  +1.000000 2.000000 3.000000",
+    "  12345678901.000000 2.000000 3.000000", "  1.000000 2.000000 -", "  1.000000 2..000000 3.000000",
+    "  00001.000000 2.000000 3.000000", "  1.000000 2.000000 3.000000 .", "  1.000000 2-.000000 3.000000",
+    "  5 1.000000 2.000000 3.000000", "  1.000000 2.000000 3.000000 7", "  1.000000 2.000000 3.00000 0",
+    "  1.000000 2.000000 3.000000-", "  1.000000 2.000000 3.-00000", "  .-00000 2.000000 3.000000",
+    "  1.0.0000 5 2.000000", "  1.000000 2.000000 3.000000 4.000000\r\n  1.000000 2.000000"]
+
+
+@pytest.mark.parametrize("row", FIXED_EDGE_ROWS)
+@pytest.mark.parametrize("where", ["first", "middle", "last"])
+def test_fixed_point_blocks_decode_as_before(monkeypatch: pytest.MonkeyPatch, row: str, where: str) -> None:
+    """``_fixed_rows`` checks less than the paths before it (no tokens per line, no look at
+    each decimal); where it takes a block it must give their table to the bit, and the
+    row-by-row path agrees."""
+    lines = FIXED_ROWS.split("\r\n")[:-1]
+    at = {"first": 0, "middle": 150, "last": len(lines)}[where]
+    block = "\r\n".join(lines[:at] + [row] + lines[at:]) + "\r\n"
+    taken = _record(monkeypatch, rows, "_fixed_rows")
+    fast = rows._decode_block(RowPiece(block, 4), 3, 3, False, np.float64)
+    monkeypatch.setattr(rows, "_fixed_rows", lambda *args: None)
+    before = rows._decode_block(RowPiece(block, 4), 3, 3, False, np.float64)
+    if taken[0]:
+        assert before is not None and fast is not None
+        _equal(fast, before)
+        assert fast.values.tobytes() == before.values.tobytes()  # negative zeros too
+        check, issues = _check(block, "NORMAL", "VEC3_ROW")
+        slow = rows._decode_rows_slow([RowPiece(block, 4)], 3, 3, False, check)
+        assert not issues
+        _equal(fast, slow)
+    else:
+        assert (fast is None) == (before is None)
+        if fast is not None and before is not None:
+            _equal(fast, before)
+    plain = row in FIXED_EDGE_ROWS[:4] or row == "  00001.000000 2.000000 3.000000"
+    assert taken == [plain], "the fixed-point path took a block it must leave, or left a plain one"
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.text(alphabet="0123456789.- \t\n", min_size=1, max_size=90), st.sampled_from([1, 2, 3]))
+def test_the_fixed_point_block_path_takes_only_what_the_full_path_reads_alike(text: str, width: int) -> None:
+    raw = (text + "\n").encode()
+    fixed = rows._fixed_rows(RowPiece("", 1, False, 0, -1, raw), raw, width, np.float64)
+    if fixed is not None:
+        full = rows._full_rows(RowPiece("", 1, False, 0, -1, raw), raw, width, np.float64)
+        assert full is not None
+        _equal(fixed, full)
+        assert fixed.values.tobytes() == full.values.tobytes()
+        assert fixed.values.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()
+
+
+@st.composite
+def _edited_fixed_blocks(draw: st.DrawFn) -> bytes:
+    """A block of fixed-point rows with a few bytes replaced, put in or left out."""
+    values = draw(st.lists(_FLOATS, min_size=3, max_size=30))
+    decimals = draw(st.integers(min_value=1, max_value=8))
+    text = bytearray("".join(" " + " ".join(f"{v:.{decimals}f}" for v in values[k : k + 3]) + "\n"
+                             for k in range(0, len(values) - 2, 3)).encode())
+    for _ in range(draw(st.integers(min_value=0, max_value=3))):
+        at = draw(st.integers(min_value=0, max_value=len(text) - 1))
+        byte = draw(st.sampled_from(b"0123456789.- \t\n"))
+        how = draw(st.sampled_from(["replace", "insert", "delete"]))
+        if how == "replace":
+            text[at] = byte
+        elif how == "insert":
+            text.insert(at, byte)
+        else:
+            del text[at]
+    return bytes(text)
+
+
+@settings(max_examples=1000, deadline=None)
+@given(_edited_fixed_blocks())
+def test_edited_fixed_point_blocks_decode_as_the_full_path(raw: bytes) -> None:
+    piece = RowPiece("", 1, False, 0, -1, raw)
+    fixed = rows._fixed_rows(piece, raw, 3, np.float64)
+    if fixed is not None:
+        full = rows._full_rows(piece, raw, 3, np.float64)
+        assert full is not None
+        _equal(fixed, full)
+        assert fixed.values.tobytes() == full.values.tobytes()

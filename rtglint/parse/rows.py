@@ -408,6 +408,10 @@ def _decode_block(piece: RowPiece, width: int, max_width: int, counters_on: bool
                   dtype: type[np.floating] = np.float64) -> RowTable | None:
     """All rows of a block in one go, or None when any row needs a closer look."""
     raw = piece.raw()
+    if max_width == width or not counters_on:
+        fixed = _fixed_rows(piece, raw, max_width, dtype)
+        if fixed is not None:
+            return fixed
     if raw.translate(None, _ALL_NUMERIC):  # a byte that no numeric row holds
         return None
     if max_width == width or not counters_on:
@@ -503,6 +507,13 @@ def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
     decimals = _decimals(data, dots)
     if decimals is None:
         return None
+    return _fixed_values(raw, data, dots, decimals, count)
+
+
+def _fixed_values(raw: bytes, data: np.ndarray, dots: np.ndarray, decimals: int, count: int
+                  ) -> np.ndarray | None:
+    """The ``count`` fixed-point numbers of ``raw`` (checked by the caller: one point per
+    number at ``dots``, each followed by ``decimals`` digits), read as integers."""
     integers = _fromstring_integers(raw.translate(None, b"."))
     if integers is None or integers.size != count or int(np.abs(integers).max()) >= 1 << 53:
         return None
@@ -515,6 +526,63 @@ def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
         zero = signed[integers[signed] == 0]
         values[zero] = -0.0
     return values
+
+
+_FIXED_BYTES = b"0123456789.- \t\r\n"  # all that rows of fixed-point numbers hold
+
+
+def _fixed_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]) -> RowTable | None:
+    """The commonest block of all, exporters' ``%f`` rows: every line ``width`` numbers
+    ``[-]digits.digits``, with the same number ``k`` of decimals, and no blank line. What
+    :func:`_full_rows` and :func:`_fixed_point` give for it (the same values, to the bit),
+    from fewer passes: no count of tokens per line and no look at each decimal. None for
+    any other block.
+
+    Why the checks below are enough, given that nothing but digits, '.', '-' and blanks
+    stands in the block: each line holds ``width`` points; after each point, byte ``k``
+    is not blank and byte ``k + 1`` is, and the next point comes later still, so no two
+    points share a token. With every '-' at the start of a token and before a digit or a
+    point, each token is a sign and digits and points, and gives the integer parse (the
+    points left out) one integer. The parse must give as many integers as there are
+    points: so each token holds exactly one point, no blank stands among a point's ``k``
+    bytes (a byte after such a blank would start a token without a point), and all the
+    bytes but signs and points are digits."""
+    if not raw.endswith(b"\n") or raw.translate(None, _FIXED_BYTES):
+        return None
+    data = np.frombuffer(raw, dtype=np.uint8)
+    dots = np.flatnonzero(data == 46)
+    ends = np.flatnonzero(data == 10)
+    rows = int(ends.size)
+    count = rows * width
+    if not rows or dots.size != count or len(raw[: int(ends[0])].split()) != width:
+        return None  # (a first row of another width: rows with index counters, say)
+    per_row = dots.reshape(rows, width)
+    if not (per_row[:, -1] < ends).all() or not (per_row[1:, 0] > ends[:-1]).all():
+        return None  # a line with more or fewer points than numbers
+    blank = np.flatnonzero(data[int(dots[0]) + 1 : int(dots[0]) + 17] <= 32)
+    decimals = int(blank[0]) if blank.size else 0
+    if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
+        return None
+    if not ((data[dots + decimals] > 32).all() and (data[dots + decimals + 1] <= 32).all()
+            and (np.diff(dots) > decimals + 1).all()):
+        return None
+    minus = np.flatnonzero(data == 45)
+    if minus.size:  # numpy reads "- 1000000" as one integer (the block ends with "\n")
+        before = data[np.maximum(minus - 1, 0)]
+        after = data[minus + 1]
+        if not (((minus == 0) | (before <= 32)) & ((after - 48 < 10) | (after == 46))).all():
+            return None  # a sign inside a token, or before no number
+    numbers = _fixed_values(raw, data, dots, decimals, count)
+    if numbers is None:
+        return None
+    return RowTable(
+        values=_narrowed(numbers, dtype).reshape(rows, width),
+        widths=np.broadcast_to(np.int8(width), (rows,)),
+        has_counter=np.broadcast_to(np.False_, (rows,)),
+        counters=np.broadcast_to(np.int32(0), (rows,)),
+        lines=_line_numbers(piece.line, np.arange(rows)),
+        valid=np.broadcast_to(np.True_, (rows,)),
+    )
 
 
 def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating],
