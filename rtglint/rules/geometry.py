@@ -355,6 +355,8 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             ("N", polygons.has_normal, polygons.normal, "the N normal"),
             ("C", polygons.color_tag > 0, polygons.color, "the colour"),
         ):
+            if not present.any():
+                continue  # (no such tail: its column is a broadcast of zeros)
             bad_rows, bad_columns = np.nonzero((polygons.valid & present)[:, None] & ~np.isfinite(values))
             for (obj, row, at), k in zip(polygon_batch.locate(bad_rows), bad_columns.tolist(), strict=True):
                 span = source.token_span(int(polygons.lines[at]), polygons.token_index(at, letter, k))
@@ -523,7 +525,10 @@ def color_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
                           pointer=pointer("objects", obj.index, "colors", row))
     for polygon_batch in polygon_batches(doc):
         polygons = polygon_batch.rows
-        bad = polygons.valid & (polygons.color_tag > 0) & _outside(polygons.color).any(axis=1)
+        coloured = polygons.color_tag > 0
+        if not coloured.any():
+            continue  # (no colour tail: its column is a broadcast of zeros)
+        bad = polygons.valid & coloured & _outside(polygons.color).any(axis=1)
         for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
             color = " ".join(_number(float(v)) for v in polygons.color[at])
             yield Finding(_polygon_tail_span(doc, polygons, at, "C"),
