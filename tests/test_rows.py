@@ -453,3 +453,64 @@ def test_edited_fixed_point_blocks_decode_as_the_full_path(raw: bytes) -> None:
         assert full is not None
         _equal(fixed, full)
         assert fixed.values.tobytes() == full.values.tobytes()
+
+
+TAG_LED_ROWS = [*PLAIN_ROWS, "v 0 1 2 n 0 1 2", "v 0 1 2 t", "v n 0 t 1", "v 0 1 2 n 0 1 2 t 0 1 2 n 3",
+                "v 0 1 2 n 0 1 2 t 0 1 2 t 3", " v 0 1 2", "v 0 1 2 \r", "v 0 1 2  n  0 1 2  t 0 1 2   "]
+
+
+@pytest.mark.parametrize("row", TAG_LED_ROWS)
+@pytest.mark.parametrize("where", ["first", "middle", "last"])
+@pytest.mark.parametrize("counters", [False, True])
+def test_tag_led_polygon_blocks_decode_as_the_marker_path(monkeypatch: pytest.MonkeyPatch, row: str,
+                                                         where: str, counters: bool) -> None:
+    """Maya's rows (each line a row led by ``v``) are read from the tags' places among the
+    tokens; that must give what the marker path and the token path give, to the bit."""
+    lines = MAYA_POLYGONS.split("\n")[:-1]
+    at = {"first": 0, "middle": 20, "last": len(lines)}[where]
+    block = "\n".join(lines[:at] + [row] + lines[at:]) + "\n"
+    taken = _record(monkeypatch, polygons, "_tag_led_polygons")
+    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    monkeypatch.setattr(polygons, "_tag_led_polygons", lambda *args: None)
+    markers = polygons._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    assert (fast is None) == (markers is None)
+    if fast is not None and markers is not None:
+        _equal(fast, markers)
+    led = row.startswith("v") and row not in ("v", "v0 1 2", "vv 1 2", "v 1 2n", "v 0 1 2 v 3",
+                                              "v 0 1 2 t 0 1 2 n 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2 n 3",
+                                              "v 0 1 2 n 0 1 2 t 0 1 2 t 3", "v 0 1 2147483648",
+                                              "v 0 1 99999999999999999999")
+    assert any(taken) == led, "the tag-led path took a block it must leave, or left a plain one"
+
+
+def _random_maya_block(rng: random.Random) -> str:
+    rows = []
+    for _ in range(rng.randint(1, 60)):
+        groups = ["v"] + [tag for tag in ("n", "t") if rng.random() < 0.8]
+        if rng.random() < 0.01:
+            rng.shuffle(groups)
+        row = " ".join(f"{tag} " + " ".join(str(rng.randint(0, 5000)) for _ in range(rng.randint(0, 6)))
+                       for tag in groups)
+        if rng.random() < 0.01:
+            row = rng.choice(["", "  ", "3 " + row, " " + row, row + " v 1"])
+        rows.append(row + rng.choice(["", " ", "\r"]))
+    return "\n".join(rows) + "\n"
+
+
+def test_random_maya_blocks_decode_to_the_bits_of_the_marker_path(monkeypatch: pytest.MonkeyPatch) -> None:
+    rng = random.Random(2026)
+    real = polygons._tag_led_polygons
+    taken = 0
+    for _ in range(300):
+        block = _random_maya_block(rng)
+        monkeypatch.setattr(polygons, "_tag_led_polygons", real)
+        fast = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+        monkeypatch.setattr(polygons, "_tag_led_polygons", lambda *args: None)
+        markers = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+        assert (fast is None) == (markers is None), block
+        if fast is not None and markers is not None:
+            _equal(fast, markers)
+            data = np.frombuffer(block.encode(), dtype=np.uint8)
+            letters = np.flatnonzero(data > 64)
+            taken += real(RowPiece(block, 3), block.encode(), data, letters, False) is not None
+    assert taken > 100, "too few random blocks took the tag-led path"

@@ -353,6 +353,50 @@ _LINE_END = 9  # the marker kind of a line's end
 _MARKERS = ((b"\n", b" -9\n"), (b"v", b"-1"), (b"n", b"-2"), (b"t", b"-3"))  # _V, _N, _T, _LINE_END
 
 
+def _tag_led_polygons(piece: RowPiece, raw: bytes, data: np.ndarray, letters: np.ndarray,
+                      counters_on: bool) -> PolygonList | None:
+    """A plain block whose every line is a row that starts with ``v`` (no indentation, no
+    integers before it, no blank line) and holds ``n`` and ``t`` at most once each, in
+    that order: what Maya writes. The tags' places among the tokens give each group's
+    size, so one integer parse of the block with the tags blanked reads it (no markers, no
+    look at each row's order of groups). ``letters``: the places of the tags, each checked
+    to stand alone. None for any other block."""
+    ends = np.flatnonzero(data == 10)  # (a last line without one holds a v too many, or no token)
+    rows = int(ends.size)
+    if not rows:
+        return None
+    kind = data[letters]
+    heads = letters[kind == 118]  # v
+    if heads.size != rows or int(heads[0]) != 0 or not (heads[1:] == ends[:-1] + 1).all():
+        return None  # a line that does not start with v, or holds another v
+    code = np.where(kind == 118, _V, np.where(kind == 110, _N, _T))
+    row_of = np.cumsum(kind == 118) - 1  # the row of each tag
+    if not ((code[1:] > code[:-1]) | (row_of[1:] != row_of[:-1])).all():
+        return None  # t before n, or a tag twice
+    word = data > 32
+    starts = np.empty_like(word)
+    starts[0] = word[0]
+    np.greater(word[1:], word[:-1], out=starts[1:])
+    # the tokens from each tag (a token of its own: checked) up to the next: the tag and its integers
+    sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int64) - 1
+    values = _fromstring_integers(raw.translate(_TAGS_TO_SPACE))
+    if values is None or values.size != int(sizes.sum()):
+        return None  # never expected: each token of digits is one integer
+    per_row = np.bincount(row_of, weights=sizes, minlength=rows).astype(np.int64)
+    if (per_row == 0).any():
+        return None  # a row of tags alone: the token path places it
+    if values.size and int(values.max()) > INT32_MAX:
+        return None  # RTG106, row by row
+    seen = np.zeros((rows, 7), dtype=np.int64)
+    seen[row_of, code] = 1
+    counts = np.zeros((rows, 7), dtype=np.int64)
+    counts[row_of, code] = sizes
+    first = np.zeros(rows, dtype=np.int64)
+    np.cumsum(per_row[:-1], out=first[1:])
+    layout = _Layout(np.arange(rows), None, first, int(values.size))
+    return _polygons_from_tokens(piece, layout, np.repeat(code, sizes), values, seen, counts, counters_on)
+
+
 def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonList | None:
     """A plain block in one integer parse and no look at single tokens: with no sign in the
     block, each tag becomes a negative marker and each line end one more, and the numbers
@@ -369,6 +413,9 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
         after = data[np.minimum(letters + 1, size - 1)]
         if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
             return None  # a tag inside a word
+        led = _tag_led_polygons(piece, raw, data, letters, counters_on)
+        if led is not None:
+            return led
     text = raw
     for old, new in _MARKERS:
         text = text.replace(old, new)
