@@ -89,7 +89,9 @@ def _malloc_trim() -> Callable[[int], int] | None:
 
 def give_back() -> None:
     """Return the heap's free memory to the system (glibc keeps what the temporaries of a
-    big decode freed, and it would count in the resident size for the rest of the run)."""
+    big decode freed, and it would count in the resident size for the rest of the run).
+    Not after every list: the next list's temporaries would take the pages back, a page
+    fault each (a file of many mid-size lists ran a quarter slower)."""
     trim = _malloc_trim()
     if trim is not None:
         trim(0)

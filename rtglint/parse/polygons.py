@@ -23,7 +23,7 @@ import numpy as np
 
 from rtglint.dialect import Dialect
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList
-from rtglint.parse import bulk
+from rtglint.parse import bulk, split
 from rtglint.parse.rows import (
     _FRACTION_BYTES,
     _POWERS_OF_TEN,
@@ -179,7 +179,8 @@ def decode_polygons(
         return first
     del first
     polygons = merged.result()
-    give_back()
+    if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
+        give_back()
     return polygons
 
 

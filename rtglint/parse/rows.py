@@ -254,7 +254,8 @@ def decode_rows(
         return first
     del first
     table = RowTable(**{name: column.result() for name, column in columns.items()})
-    give_back()
+    if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
+        give_back()
     return table
 
 
