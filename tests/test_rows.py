@@ -378,7 +378,8 @@ FIXED_EDGE_ROWS = [
     "  00001.000000 2.000000 3.000000", "  1.000000 2.000000 3.000000 .", "  1.000000 2-.000000 3.000000",
     "  5 1.000000 2.000000 3.000000", "  1.000000 2.000000 3.000000 7", "  1.000000 2.000000 3.00000 0",
     "  1.000000 2.000000 3.000000-", "  1.000000 2.000000 3.-00000", "  .-00000 2.000000 3.000000",
-    "  1.0.0000 5 2.000000", "  1.000000 2.000000 3.000000 4.000000\r\n  1.000000 2.000000"]
+    "  1.0.0000 5 2.000000", "  1.000000 2.000000 3.000000 4.000000\r\n  1.000000 2.000000", "  7", "  -",
+    "\r\n\r\n"]
 
 
 @pytest.mark.parametrize("row", FIXED_EDGE_ROWS)
@@ -406,7 +407,8 @@ def test_fixed_point_blocks_decode_as_before(monkeypatch: pytest.MonkeyPatch, ro
         assert (fast is None) == (before is None)
         if fast is not None and before is not None:
             _equal(fast, before)
-    plain = row in FIXED_EDGE_ROWS[:4] or row == "  00001.000000 2.000000 3.000000"
+    plain = row in FIXED_EDGE_ROWS[:4] or row == "  00001.000000 2.000000 3.000000" \
+        or (where == "last" and not row.strip())  # blank lines after the rows
     assert taken == [plain], "the fixed-point path took a block it must leave, or left a plain one"
 
 

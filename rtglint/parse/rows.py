@@ -534,14 +534,15 @@ _FIXED_BYTES = b"0123456789.- \t\r\n"  # all that rows of fixed-point numbers ho
 
 def _fixed_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]) -> RowTable | None:
     """The commonest block of all, exporters' ``%f`` rows: every line ``width`` numbers
-    ``[-]digits.digits``, with the same number ``k`` of decimals, and no blank line. What
-    :func:`_full_rows` and :func:`_fixed_point` give for it (the same values, to the bit),
-    from fewer passes: no count of tokens per line and no look at each decimal. None for
-    any other block.
+    ``[-]digits.digits``, with the same number ``k`` of decimals, and no blank line but
+    after the last row. What :func:`_full_rows` and :func:`_fixed_point` give for it (the
+    same values, to the bit), from fewer passes: no count of tokens per line and no look
+    at each decimal. None for any other block.
 
     Why the checks below are enough, given that nothing but digits, '.', '-' and blanks
-    stands in the block: each line holds ``width`` points; after each point, byte ``k``
-    is not blank and byte ``k + 1`` is, and the next point comes later still, so no two
+    stands in the block: each line up to the last point's holds ``width`` points (those
+    after it hold no number: see below); after each point, byte ``k`` is not blank and
+    byte ``k + 1`` is, and the next point comes later still, so no two
     points share a token. With every '-' at the start of a token and before a digit or a
     point, each token is a sign and digits and points, and gives the integer parse (the
     points left out) one integer. The parse must give as many integers as there are
@@ -553,6 +554,8 @@ def _fixed_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating
     data = np.frombuffer(raw, dtype=np.uint8)
     dots = np.flatnonzero(data == 46)
     ends = np.flatnonzero(data == 10)
+    if dots.size:  # blank lines after the last row (a list's piece runs up to the next tag)
+        ends = ends[: int(np.searchsorted(ends, dots[-1])) + 1]
     rows = int(ends.size)
     count = rows * width
     if not rows or dots.size != count or len(raw[: int(ends[0])].split()) != width:
