@@ -38,6 +38,7 @@ _NON_ASCII = re.compile(rb"[\x80-\xff]")
 _LINE_END = re.compile(rb"\r\n|\r|\n")
 # Printable ASCII, TAB, LF and CR: a file of only these (nearly every file) needs no search.
 _PLAIN = bytes([9, 10, 13, *range(0x20, 0x7F)])
+_PLAIN_BUT_CR = bytes([9, 10, *range(0x20, 0x7F)])
 UTF8_BOM = b"\xef\xbb\xbf"
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 
@@ -259,13 +260,15 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
     while position < stop:
         end = data.find(b"\n", min(position + PASS_CHUNK, stop) - 1) + 1
         raw = read_range(data, position, end)
-        if raw.translate(None, _PLAIN):
+        left = raw.translate(None, _PLAIN_BUT_CR)  # the CRs, and what is not plain text
+        if left and left.translate(None, b"\r"):
             return None
         array = np.frombuffer(raw, dtype=np.uint8)
         starts = np.flatnonzero(array == 10)
-        if b"\r" in raw:
-            carriage_returns += int(np.count_nonzero(array == 13))
-            crlf += int(np.count_nonzero(array[starts[starts > 0] - 1] == 13))
+        if left:
+            carriage_returns += len(left)
+            # (a newline at the chunk's start looks at the chunk's last byte, a newline too)
+            crlf += int(np.count_nonzero(array[starts - 1] == 13))
         starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
         starts[0] = 0
         checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
