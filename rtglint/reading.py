@@ -117,9 +117,8 @@ def decode(data: Buffer, path: str, *, hollow_at: int | None = None) -> DecodedT
             end += 1
         issues.append(Issue("RTG003", Finding(Span(line, column, line, column + end - offset), {
             "what": "bytes outside ASCII", "bytes": _escaped(body[offset:end])})))
-    carriage_returns = body.count(b"\r")
-    bare_crs = carriage_returns - body.count(b"\r\n") if carriage_returns else 0
-    newline_issue = _newline_issue(body, carriage_returns, bare_crs)
+    carriage_returns, bare_crs, newlines = _line_ends(body)
+    newline_issue = _newline_issue(body, carriage_returns, bare_crs, newlines)
     if newline_issue:
         issues.append(newline_issue)
     text = body.decode("latin-1")
@@ -131,11 +130,33 @@ def decode(data: Buffer, path: str, *, hollow_at: int | None = None) -> DecodedT
     return DecodedText(SourceText(text, path), issues)
 
 
-def _newline_issue(data: bytes, carriage_returns: int, bare_crs: int) -> Issue | None:
-    """RTG005 from the counts of CR and of CRs not followed by LF."""
+_COUNT_WITH_NUMPY_AT = 1 << 16  # bytes.count is slow on frequent bytes; numpy's set-up costs below this
+
+
+def _line_ends(data: bytes) -> tuple[int, int, int]:
+    """The CRs of ``data``, the CRs not followed by LF, and the LFs (0 when there is no CR:
+    not needed then)."""
+    if len(data) < _COUNT_WITH_NUMPY_AT:
+        carriage_returns = data.count(b"\r")
+        if not carriage_returns:
+            return 0, 0, 0
+        return carriage_returns, carriage_returns - data.count(b"\r\n"), data.count(b"\n")
+    import numpy as np
+
+    array = np.frombuffer(data, dtype=np.uint8)
+    crs = np.flatnonzero(array == 13)
+    if not crs.size:
+        return 0, 0, 0
+    followed = crs[crs < array.size - 1]
+    crlf = int(np.count_nonzero(array[followed + 1] == 10))
+    return int(crs.size), int(crs.size) - crlf, int(np.count_nonzero(array == 10))
+
+
+def _newline_issue(data: bytes, carriage_returns: int, bare_crs: int, newlines: int) -> Issue | None:
+    """RTG005 from the counts of CR, of CRs not followed by LF, and of LF."""
     if not carriage_returns:
         return None  # LF only (or one line)
-    if not bare_crs and data.count(b"\n") == carriage_returns:
+    if not bare_crs and newlines == carriage_returns:
         return None  # CRLF only
     first = _LINE_END.search(data)
     if first is None:

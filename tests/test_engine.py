@@ -88,3 +88,23 @@ def test_never_raises(data: bytes) -> None:
     for dialect in (None, *Dialect):
         result = lint_bytes(data, "x.rtg", LintOptions(dialect=dialect))
         assert all(d.code != "RTG900" for d in result.diagnostics), result.diagnostics
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_line_ends_are_counted_alike_small_or_large(seed: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``reading._line_ends`` counts with numpy from 64 KiB on: the same counts as
+    ``bytes.count`` (CRs, CRs not before an LF, LFs), bare CRs at the very end included."""
+    import random
+
+    from rtglint import reading
+
+    rng = random.Random(seed)
+    pieces = [rng.choice([b"ab ", b"\r\n", b"\n", b"\r", b"1.0 "]) for _ in range(rng.randint(0, 400))]
+    data = b"".join(pieces) + rng.choice([b"", b"\r", b"\n", b"\r\n"])
+    carriage_returns = data.count(b"\r")
+    expected = (0, 0, 0) if not carriage_returns else (
+        carriage_returns, carriage_returns - data.count(b"\r\n"), data.count(b"\n"))
+    monkeypatch.setattr(reading, "_COUNT_WITH_NUMPY_AT", 1 << 60)
+    assert reading._line_ends(data) == expected
+    monkeypatch.setattr(reading, "_COUNT_WITH_NUMPY_AT", 0)
+    assert reading._line_ends(data) == expected
