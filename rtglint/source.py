@@ -170,6 +170,21 @@ class SourceText:
         text, _ = codecs.latin_1_decode(self.data)
         return SourceText(text, self.path)
 
+    def file_line_at(self, offset: int) -> int | None:
+        """The number of the line of a hollowed file that starts at byte ``offset`` of the
+        file (a checkpoint and at most ``CHECKPOINT - 1`` lines after it), or None where no
+        checkpoint says (not a hollowed file)."""
+        if self.data is None or not self._checkpoints:
+            return None
+        import numpy as np
+
+        for first, offsets in reversed(self._checkpoints):
+            if offsets.size and int(offsets[0]) <= offset:
+                index = int(np.searchsorted(offsets, offset, side="right")) - 1
+                start = int(offsets[index])
+                return first + index * CHECKPOINT + self.data[start:offset].count(b"\n")
+        return None
+
     def _file_line(self, line: int) -> str:
         assert self.data is not None
         run = bisect.bisect_right([first for first, _ in self._checkpoints], line) - 1

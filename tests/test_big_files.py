@@ -645,3 +645,82 @@ os.kill(os.getpid(), 9)
     while any(alive(int(pid)) for pid in children) and time.monotonic() < deadline:
         time.sleep(0.02)
     assert not any(alive(int(pid)) for pid in children), "the child outlived its parent"
+
+
+def _tables(path: Path) -> list[tuple[str, object]]:
+    """Every row list of the file's document, as parsed through the big-file path."""
+    from rtglint.dialect import sniff_dialect, sniff_profile
+    from rtglint.parse.document import parse_document
+
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    source = reading.decode(data, str(path)).source
+    assert source is not None
+    dialect = sniff_dialect(source.text)
+    assert dialect is not None
+    doc = parse_document(source, dialect, sniff_profile(source.text, dialect))
+    out: list[tuple[str, object]] = [("issues", sorted((i.code, i.finding.span) for i in doc.issues))]
+    for obj in doc.objects:
+        for name in ("vertex", "normal", "texcoord"):
+            found = getattr(obj, name)
+            if found is not None:
+                out.append((name, found.rows))
+    return out
+
+
+def _owner(array: np.ndarray) -> object:
+    while isinstance(array.base, np.ndarray):
+        array = array.base
+    return array.base
+
+
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "crlf", "blank_line", "blank_lines_after"])
+def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                          two_processes: None, name: str) -> None:
+    """Big numeric lists go straight into one shared table, each chunk at the line the
+    checkpoints give; a chunk that is not all plain rows keeps its own table and the list
+    is put together as before. Either way the tables are those of one process, to the bit."""
+    import mmap
+
+    from rtglint import forking
+    from rtglint.parse import split
+
+    variants = _variants(generate.maya(3000).replace("\r\n", "\n"))
+    lines = variants["clean"].split("\n")
+    normal = lines.index("NORMAL")
+    blank = list(lines)
+    blank.insert(normal + 500, "")
+    variants["blank_line"] = "\n".join(blank)
+    after = list(lines)
+    after.insert(lines.index("TEXCOORD"), "   ")
+    variants["blank_lines_after"] = "\n".join(after)
+    path = tmp_path / "big.rtg"
+    path.write_bytes(variants[name].encode("latin-1"))
+    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    one = _tables(path)
+    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    placed: list[bool] = []
+    real = rows._placed_in_two
+
+    def recorded(*args):  # type: ignore[no-untyped-def]
+        table = real(*args)
+        owner = None if table is None else _owner(table.values)
+        placed.append(isinstance(owner, mmap.mmap) or isinstance(getattr(owner, "obj", None), mmap.mmap))
+        return table
+
+    monkeypatch.setattr(rows, "_placed_in_two", recorded)
+    two = _tables(path)
+    assert [k for k, _ in one] == [k for k, _ in two]
+    assert one[0] == two[0]  # the same issues
+    for (kind, a), (_, b) in zip(one[1:], two[1:], strict=True):
+        for field in RowTableFields:
+            left, right = np.asarray(getattr(a, field)), np.asarray(getattr(b, field))
+            assert left.dtype == right.dtype and left.shape == right.shape, (kind, field)
+            assert left.tobytes() == right.tobytes(), (kind, field)
+    assert forking.usable()
+    expected = {"clean": [True, True, True], "crlf": [True, True, True], "blank_lines_after": [True, True, True],
+                "findings": [False, True, True], "bad_row": [False, True, True], "blank_line": [True, False, True]}
+    assert placed == expected[name]
+
+
+RowTableFields = ("values", "widths", "has_counter", "counters", "lines", "valid")

@@ -16,7 +16,7 @@ import re
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import closing
 from dataclasses import dataclass, replace
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -134,8 +134,9 @@ def _decoded(pieces: Sequence[RowPiece], fast: Callable[[RowPiece], _Decoded | N
         if piece.data is not None and piece.end >= 0 and size >= split.SPLIT_AT and forking.usable():
             yield from _decoded_in_two(piece, fast)
             continue
-        for chunk in chunks([piece]):
-            yield chunk, None if chunk.bad or _small(chunk) else fast(chunk), chunk.stop - chunk.start
+        small = _small(piece)  # (not a small last chunk of a big piece: it would make the
+        for chunk in chunks([piece]):  # list's values float64, as the row-by-row path keeps them)
+            yield chunk, None if chunk.bad or small else fast(chunk), chunk.stop - chunk.start
 
 
 def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
@@ -155,7 +156,7 @@ def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
             if result is None:
                 assert raw is not None
                 chunk = RowPiece("", line, False, 0, -1, raw)
-                yield chunk, None if _small(chunk) else fast(chunk), end - start
+                yield chunk, fast(chunk), end - start  # (a small last chunk too: see _decoded)
             else:  # the child counted lines from the chunk's start
                 moved = replace(result, lines=_line_numbers(line, result.lines))
                 yield RowPiece("", line, False, 0, 0, b""), moved, end - start  # type: ignore[misc]
@@ -238,6 +239,10 @@ def decode_rows(
     def fast(piece: RowPiece) -> RowTable | None:
         return _decode_block(piece, width, max_width, counters_on, dtype)
 
+    if len(pieces) == 1 and max_width == width:
+        placed = _placed_in_two(pieces[0], width, dtype, fast, counters_on, check)
+        if placed is not None:
+            return placed
     for piece, decoded, size in _decoded(pieces, fast):
         done += size
         table = decoded if decoded is not None else _decode_rows_slow([piece], width, max_width, counters_on, check)
@@ -256,6 +261,93 @@ def decode_rows(
     table = RowTable(**{name: column.result() for name, column in columns.items()})
     if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
         give_back()
+    return table
+
+
+def _plain_rows(table: RowTable, width: int, dtype: type[np.floating]) -> bool:
+    """Whether ``table`` is what :func:`_fixed_rows` gives: ``width`` values of ``dtype`` per
+    row, no counter, every row valid (each a broadcast of one value)."""
+    return (table.values.dtype == dtype and table.values.shape[1:] == (width,)
+            and all(_is_constant(column) for column in (table.widths, table.has_counter, table.counters, table.valid))
+            and (not len(table) or (int(table.widths[0]) == width and not table.has_counter[0]
+                                    and int(table.counters[0]) == 0 and bool(table.valid[0]))))
+
+
+def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
+                   fast: Callable[[RowPiece], RowTable | None], counters_on: bool, check: RowCheck
+                   ) -> RowTable | None:
+    """A big list of a hollowed file decoded by two processes straight into its table: the
+    checkpoints of the reading pass give the line each chunk starts on, so, where every
+    line is a row (blank lines only after the last), each chunk's rows have their place
+    in one array in shared memory before any chunk is decoded, and each process writes the
+    chunks it decodes there; nothing is sent back or copied again. A chunk that is not so
+    (a blank line, a bad row, a value float32 cannot hold) keeps its own table, and the
+    list is put together chunk by chunk as :func:`decode_rows` does. None where this does
+    not apply: the caller decodes the list."""
+    data = piece.data
+    size = piece.stop - piece.start
+    if data is None or piece.end < 0 or size < split.SPLIT_AT or not forking.usable():
+        return None
+    source = check.source
+    bounds = split.bounds(data, piece.start, piece.stop, CHUNK)
+    starts = [source.file_line_at(start) for start, _ in bounds]
+    last = source.file_line_at(piece.stop)
+    if last is None or any(line is None for line in starts) or starts[0] != piece.line:
+        return None  # (the last: never expected, the checkpoints and the parser agree)
+    release(data, piece.start, piece.stop)  # (see _decoded_in_two)
+    firsts = [int(line) - piece.line for line in starts]  # type: ignore[arg-type]
+    lines = [*firsts[1:], last - piece.line]  # each chunk's end, in lines of the list
+    itemsize = np.dtype(dtype).itemsize
+    arena = forking.Arena(max(lines[-1], 1) * width * itemsize)
+    values = np.frombuffer(arena.memory, dtype=dtype, count=lines[-1] * width).reshape(lines[-1], width)
+
+    def decoded(k: int, raw: bytes, line: int) -> RowTable | int | None:
+        """Chunk ``k``'s row count where its rows are in place, else its table."""
+        table = fast(RowPiece("", line, False, 0, -1, raw))  # (a small last chunk too: else the copy)
+        if table is None:
+            return None
+        room = lines[k] - firsts[k]
+        if _plain_rows(table, width, dtype) and (len(table) == room or (k == len(bounds) - 1 and len(table) <= room)):
+            values[firsts[k] : firsts[k] + len(table)] = table.values
+            return len(table)
+        return table
+
+    def there(k: int) -> Any:
+        result = decoded(k, read_range(data, *bounds[k]), 0)
+        return result if result is None or isinstance(result, int) else split.pack(result)
+
+    parts: list[RowTable | int] = []
+    with closing(forking.share(len(bounds), there, 0)) as shared:
+        for k, value in shared:
+            line = piece.line + firsts[k]
+            if value is None:  # this process's chunk (or one the child left)
+                raw = read_range(data, *bounds[k])
+                value = decoded(k, raw, line)
+                if value is None:
+                    value = _decode_rows_slow([RowPiece("", line, False, 0, -1, raw)], width, width, counters_on, check)
+            elif not isinstance(value, int):
+                table = split.unpack(value)
+                value = replace(table, lines=_line_numbers(line, table.lines))
+            parts.append(value)
+    if all(isinstance(part, int) for part in parts):
+        rows = firsts[-1] + int(parts[-1])  # type: ignore[arg-type]
+        table = RowTable(values=values[:rows], widths=np.broadcast_to(np.int8(width), (rows,)),
+                         has_counter=np.broadcast_to(np.False_, (rows,)),
+                         counters=np.broadcast_to(np.int32(0), (rows,)),
+                         lines=_consecutive_lines(piece.line, rows), valid=np.broadcast_to(np.True_, (rows,)))
+    else:
+        columns = {name: _Column() for name in RowTable.__slots__}
+        for k, part in enumerate(parts):
+            if isinstance(part, int):
+                rows = part
+                part = RowTable(values=values[firsts[k] : firsts[k] + rows], widths=np.broadcast_to(np.int8(width), (rows,)),
+                                has_counter=np.broadcast_to(np.False_, (rows,)),
+                                counters=np.broadcast_to(np.int32(0), (rows,)),
+                                lines=_consecutive_lines(piece.line + firsts[k], rows),
+                                valid=np.broadcast_to(np.True_, (rows,)))
+            _add_columns(columns, part, len(bounds) / (k + 1))
+        table = RowTable(**{name: column.result() for name, column in columns.items()})
+    give_back()
     return table
 
 
@@ -338,6 +430,11 @@ class _Column:
             self.array.resize((self.size, *self.array.shape[1:]), refcheck=False)
         array, self.array = self.array, None
         return array
+
+
+def _consecutive_lines(first: int, rows: int) -> np.ndarray:
+    """Lines ``first, first + 1, …`` of ``rows`` rows, as :func:`_line_numbers` gives them."""
+    return np.arange(first, first + rows, dtype=np.int32 if first + rows - 1 <= INT32_MAX else np.int64)
 
 
 def _line_numbers(first: int, rows: np.ndarray) -> np.ndarray:
