@@ -184,8 +184,10 @@ PLAIN_ROWS = [
 @pytest.mark.parametrize("final_newline", [True, False])
 def test_plain_polygon_blocks_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, row: str,
                                                        counters: bool, final_newline: bool) -> None:
-    """Blocks of digits and v/n/t only take the marker path; it must give what the token
-    path gives (or leave the block to it), and the row-by-row path agrees with both."""
+    """Blocks of digits and v/n/t only take the marker path (where the tag-led path does
+    not: here it never does); it must give what the token path gives (or leave the block
+    to it), and the row-by-row path agrees with both."""
+    monkeypatch.setattr(polygons, "_tag_led_polygons", lambda *args: None)
     lines = MAYA_POLYGONS.split("\n")
     block = "\n".join(lines[:8] + [row] + lines[8:16] + [row]) + ("\n" if final_newline else "")
     taken = _polygons_three_ways(monkeypatch, block, "_plain_polygons", counters, Dialect.RTG20)
@@ -457,8 +459,12 @@ def test_edited_fixed_point_blocks_decode_as_the_full_path(raw: bytes) -> None:
         assert fixed.values.tobytes() == full.values.tobytes()
 
 
+# rows led by v that a plain block cannot hold: the tag-led path must leave them
+NOT_PLAIN_ROWS = ["v 0 1 -2", "v 0 1 2.0", "v 0 1 2 N 0 0 1", "v 0 1 +2", "v 0 1 2 :", "v 0 1 2 \x7f",
+                  "v 0 1 2 \x0b", "v 0 1 2 T 3", "v 0 1 1e3", "v 0 1 2 \xe9"]
 TAG_LED_ROWS = [*PLAIN_ROWS, "v 0 1 2 n 0 1 2", "v 0 1 2 t", "v n 0 t 1", "v 0 1 2 n 0 1 2 t 0 1 2 n 3",
-                "v 0 1 2 n 0 1 2 t 0 1 2 t 3", " v 0 1 2", "v 0 1 2 \r", "v 0 1 2  n  0 1 2  t 0 1 2   "]
+                "v 0 1 2 n 0 1 2 t 0 1 2 t 3", " v 0 1 2", "v 0 1 2 \r", "v 0 1 2  n  0 1 2  t 0 1 2   ",
+                *NOT_PLAIN_ROWS]
 
 
 @pytest.mark.parametrize("row", TAG_LED_ROWS)
@@ -481,7 +487,7 @@ def test_tag_led_polygon_blocks_decode_as_the_marker_path(monkeypatch: pytest.Mo
     led = row.startswith("v") and row not in ("v", "v0 1 2", "vv 1 2", "v 1 2n", "v 0 1 2 v 3",
                                               "v 0 1 2 t 0 1 2 n 0 1 2", "v 0 1 2 n 0 1 2 t 0 1 2 n 3",
                                               "v 0 1 2 n 0 1 2 t 0 1 2 t 3", "v 0 1 2147483648",
-                                              "v 0 1 99999999999999999999")
+                                              "v 0 1 99999999999999999999", *NOT_PLAIN_ROWS)
     assert any(taken) == led, "the tag-led path took a block it must leave, or left a plain one"
 
 
@@ -512,7 +518,5 @@ def test_random_maya_blocks_decode_to_the_bits_of_the_marker_path(monkeypatch: p
         assert (fast is None) == (markers is None), block
         if fast is not None and markers is not None:
             _equal(fast, markers)
-            data = np.frombuffer(block.encode(), dtype=np.uint8)
-            letters = np.flatnonzero(data > 64)
-            taken += real(RowPiece(block, 3), block.encode(), data, letters, False) is not None
+            taken += real(RowPiece(block, 3), block.encode(), False) is not None
     assert taken > 100, "too few random blocks took the tag-led path"

@@ -274,6 +274,10 @@ def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) 
     """All polygons of a block in one go, or None when any row needs a closer look (then
     the slow path checks and reports row by row)."""
     raw = piece.raw()
+    if raw[:1] == b"v":  # (rows with integers before v, as PowerAnimator writes them, never are)
+        led = _tag_led_polygons(piece, raw, counters_on)
+        if led is not None:
+            return led
     plain = not raw.translate(None, _PLAIN_POLYGON)
     if not plain and raw.translate(None, _ALL_POLYGON):
         return None
@@ -354,19 +358,33 @@ _LINE_END = 9  # the marker kind of a line's end
 _MARKERS = ((b"\n", b" -9\n"), (b"v", b"-1"), (b"n", b"-2"), (b"t", b"-3"))  # _V, _N, _T, _LINE_END
 
 
-def _tag_led_polygons(piece: RowPiece, raw: bytes, data: np.ndarray, letters: np.ndarray,
-                      counters_on: bool) -> PolygonList | None:
-    """A plain block whose every line is a row that starts with ``v`` (no indentation, no
-    integers before it, no blank line) and holds ``n`` and ``t`` at most once each, in
-    that order: what Maya writes. The tags' places among the tokens give each group's
-    size, so one integer parse of the block with the tags blanked reads it (no markers, no
-    look at each row's order of groups). ``letters``: the places of the tags, each checked
-    to stand alone. None for any other block."""
+# the tag-led path's parse: the tags blanked, any byte a plain block does not hold made a letter
+_LED_TEXT = bytes(b if b in _PLAIN_POLYGON else ord("x") for b in range(256)).translate(
+    bytes.maketrans(b"vnt", b"   "))
+
+
+def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonList | None:
+    """A plain block (digits, blanks and the tags ``v``, ``n``, ``t``) whose every line is a
+    row that starts with ``v`` (no indentation, no integers before it, no blank line) and
+    holds ``n`` and ``t`` at most once each, in that order: what Maya writes. The tags'
+    places among the tokens give each group's size, so one integer parse of the block with
+    the tags blanked reads it (no markers, no look at each row's order of groups); a byte
+    no plain block holds becomes a letter there, which the parse refuses. None for any
+    other block."""
+    data = np.frombuffer(raw, dtype=np.uint8)
+    size = data.size
+    letters = np.flatnonzero(data > 64)
+    kind = data[letters]
+    if not size or not ((kind == 118) | (kind == 110) | (kind == 116)).all():
+        return None  # (a letter that is no tag: the parse would refuse it)
+    before = data[np.maximum(letters - 1, 0)]
+    after = data[np.minimum(letters + 1, size - 1)]
+    if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
+        return None  # a tag inside a word
     ends = np.flatnonzero(data == 10)  # (a last line without one holds a v too many, or no token)
     rows = int(ends.size)
     if not rows:
         return None
-    kind = data[letters]
     heads = letters[kind == 118]  # v
     if heads.size != rows or int(heads[0]) != 0 or not (heads[1:] == ends[:-1] + 1).all():
         return None  # a line that does not start with v, or holds another v
@@ -380,9 +398,9 @@ def _tag_led_polygons(piece: RowPiece, raw: bytes, data: np.ndarray, letters: np
     np.greater(word[1:], word[:-1], out=starts[1:])
     # the tokens from each tag (a token of its own: checked) up to the next: the tag and its integers
     sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int64) - 1
-    values = _fromstring_integers(raw.translate(_TAGS_TO_SPACE))
+    values = _fromstring_integers(raw.translate(_LED_TEXT))
     if values is None or values.size != int(sizes.sum()):
-        return None  # never expected: each token of digits is one integer
+        return None  # a byte no plain block holds (never expected else: a token of digits is one integer)
     per_row = np.bincount(row_of, weights=sizes, minlength=rows).astype(np.int64)
     if (per_row == 0).any():
         return None  # a row of tags alone: the token path places it
@@ -414,9 +432,6 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
         after = data[np.minimum(letters + 1, size - 1)]
         if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
             return None  # a tag inside a word
-        led = _tag_led_polygons(piece, raw, data, letters, counters_on)
-        if led is not None:
-            return led
     text = raw
     for old, new in _MARKERS:
         text = text.replace(old, new)
