@@ -397,7 +397,7 @@ def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> Polygon
     starts[0] = word[0]
     np.greater(word[1:], word[:-1], out=starts[1:])
     # the tokens from each tag (a token of its own: checked) up to the next: the tag and its integers
-    sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int64) - 1
+    sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int32).astype(np.int64) - 1
     values = _fromstring_integers(raw.translate(_LED_TEXT))
     if values is None or values.size != int(sizes.sum()):
         return None  # a byte no plain block holds (never expected else: a token of digits is one integer)
