@@ -65,10 +65,14 @@ class Config:
         return shown.replace(os.sep, "/")
 
     def excludes(self, path: str) -> bool:
+        if not self.exclude:
+            return False  # (no path to work out: a run over thousands of files asks per file)
         relative = self.relative(path)
         return any(matches(pattern, relative) for pattern in self.exclude)
 
     def ignores_for(self, path: str) -> tuple[str, ...]:
+        if not self.per_file_ignores:
+            return ()
         relative = self.relative(path)
         return tuple(
             code
@@ -78,10 +82,14 @@ class Config:
         )
 
     def dialect_for(self, path: str) -> Dialect | None:
+        if not self.dialect:
+            return None
         relative = self.relative(path)
         return next((d for pattern, d in self.dialect if matches(pattern, relative)), None)
 
     def profile_for(self, path: str) -> Profile | None:
+        if not self.profile:
+            return None
         relative = self.relative(path)
         return next((p for pattern, p in self.profile if matches(pattern, relative)), None)
 
