@@ -331,20 +331,12 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
             parts.append(value)
     if all(isinstance(part, int) for part in parts):
         rows = firsts[-1] + int(parts[-1])  # type: ignore[arg-type]
-        table = RowTable(values=values[:rows], widths=np.broadcast_to(np.int8(width), (rows,)),
-                         has_counter=np.broadcast_to(np.False_, (rows,)),
-                         counters=np.broadcast_to(np.int32(0), (rows,)),
-                         lines=_consecutive_lines(piece.line, rows), valid=np.broadcast_to(np.True_, (rows,)))
+        table = _plain_table(values[:rows], _consecutive_lines(piece.line, rows))
     else:
         columns = {name: _Column() for name in RowTable.__slots__}
         for k, part in enumerate(parts):
             if isinstance(part, int):
-                rows = part
-                part = RowTable(values=values[firsts[k] : firsts[k] + rows], widths=np.broadcast_to(np.int8(width), (rows,)),
-                                has_counter=np.broadcast_to(np.False_, (rows,)),
-                                counters=np.broadcast_to(np.int32(0), (rows,)),
-                                lines=_consecutive_lines(piece.line + firsts[k], rows),
-                                valid=np.broadcast_to(np.True_, (rows,)))
+                part = _plain_table(values[firsts[k] : firsts[k] + part], _consecutive_lines(piece.line + firsts[k], part))
             _add_columns(columns, part, len(bounds) / (k + 1))
         table = RowTable(**{name: column.result() for name, column in columns.items()})
     give_back()
@@ -676,14 +668,17 @@ def _fixed_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating
     numbers = _fixed_values(raw, data, dots, decimals, count)
     if numbers is None:
         return None
-    return RowTable(
-        values=_narrowed(numbers, dtype).reshape(rows, width),
-        widths=np.broadcast_to(np.int8(width), (rows,)),
-        has_counter=np.broadcast_to(np.False_, (rows,)),
-        counters=np.broadcast_to(np.int32(0), (rows,)),
-        lines=_line_numbers(piece.line, np.arange(rows)),
-        valid=np.broadcast_to(np.True_, (rows,)),
-    )
+    return _plain_table(_narrowed(numbers, dtype).reshape(rows, width), _consecutive_lines(piece.line, rows))
+
+
+def _plain_table(values: np.ndarray, lines: np.ndarray) -> RowTable:
+    """Rows of ``values`` alone, at ``lines``: no counter, every row full and valid (each of
+    those columns one broadcast value)."""
+    rows, width = values.shape
+    return RowTable(values=values, widths=np.broadcast_to(np.int8(width), (rows,)),
+                    has_counter=np.broadcast_to(np.False_, (rows,)),
+                    counters=np.broadcast_to(np.int32(0), (rows,)), lines=lines,
+                    valid=np.broadcast_to(np.True_, (rows,)))
 
 
 def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating],
@@ -707,14 +702,7 @@ def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]
         numbers = _fromstring(raw)
     if numbers is None or numbers.size != rows * width:
         return None
-    return RowTable(
-        values=_narrowed(numbers, dtype).reshape(rows, width),
-        widths=np.broadcast_to(np.int8(width), (rows,)),
-        has_counter=np.broadcast_to(np.False_, (rows,)),
-        counters=np.broadcast_to(np.int32(0), (rows,)),
-        lines=lines,
-        valid=np.broadcast_to(np.True_, (rows,)),
-    )
+    return _plain_table(_narrowed(numbers, dtype).reshape(rows, width), lines)
 
 
 _COUNTER_LENGTH = 12  # a longer first token (or indentation) is left to the token path
