@@ -81,6 +81,21 @@ class Arena:
     def view(self, at: int, size: int) -> memoryview:
         return memoryview(self.memory)[at : at + size]
 
+    def release(self, start: int, end: int) -> None:
+        """Give back the whole pages of ``[start, end)``: their memory is freed (not merely
+        unmapped here), so what has been read and copied out no longer counts anywhere."""
+        import mmap
+
+        page = mmap.PAGESIZE
+        first, last = -(-start // page) * page, end // page * page
+        advice = getattr(mmap, "MADV_REMOVE", getattr(mmap, "MADV_DONTNEED", None))
+        if advice is None or last <= first:
+            return
+        try:
+            self.memory.madvise(advice, first, last - first)
+        except (OSError, ValueError):  # pragma: no cover - a kernel without it
+            pass
+
 
 def encode_value(value: Any, arena: Arena | None = None) -> list[bytes | memoryview]:
     """``value`` pickled, its arrays' buffers raw after it (no copy into the pickle), or in
@@ -120,6 +135,11 @@ def _read_exactly(incoming: BinaryIO, size: int) -> bytearray:
 def read_value(incoming: BinaryIO, arena: Arena | None = None) -> Any:
     """A value :func:`write_value` wrote; its buffers placed in ``arena`` are read there (no
     copy: the arrays stand in the arena)."""
+    return _read_placed(incoming, arena)[0]
+
+
+def _read_placed(incoming: BinaryIO, arena: Arena | None) -> tuple[Any, tuple[int, int] | None]:
+    """:func:`read_value`, and the part of the arena its buffers stand in (None: none)."""
     meta_size, count = _HEADER.unpack(_read_exactly(incoming, _HEADER.size))
     places = struct.unpack(f"<{2 * count}q", _read_exactly(incoming, 16 * count)) if count else ()
     meta = _read_exactly(incoming, meta_size)
@@ -131,7 +151,9 @@ def read_value(incoming: BinaryIO, arena: Arena | None = None) -> Any:
             raise ValueError("a buffer placed outside the arena")
         else:
             buffers.append(arena.view(at, size))
-    return pickle.loads(meta, buffers=buffers)
+    placed = [(at, at + size) for at, size in zip(places[0::2], places[1::2], strict=True) if at >= 0]
+    extent = (min(a for a, _ in placed), max(b for _, b in placed)) if placed else None
+    return pickle.loads(meta, buffers=buffers), extent
 
 
 def _fork(body: Callable[[BinaryIO], None]) -> tuple[int, BinaryIO] | None:
@@ -288,7 +310,8 @@ def _arena(size: int) -> Arena | None:
 ARENA_LIMIT = 1 << 30  # the most shared memory one share reserves (what does not fit is piped)
 
 
-def share(count: int, there: Callable[[int], Any], arena: int = 0) -> Iterator[tuple[int, Any]]:
+def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient: bool = False
+          ) -> Iterator[tuple[int, Any]]:
     """Items ``0 … count-1`` shared out with a forked child: in order of ``k``, (k, None)
     for each item this process must do itself (as the iteration reaches it), and (k, the
     value ``there(k)`` returned in the child) for the others. The child takes items from
@@ -297,7 +320,10 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0) -> Iterator[t
     Close the iterator when done (``with contextlib.closing``): that reaps the child, or
     kills it if it is still running. Where :func:`usable` says no, every item comes as
     (k, None). ``arena``: the bytes of shared memory to reserve for the child's arrays
-    (:class:`Arena`; at most :data:`ARENA_LIMIT`), so that they need not pass the pipe."""
+    (:class:`Arena`; at most :data:`ARENA_LIMIT`), so that they need not pass the pipe.
+    ``transient``: the caller is done with a value once it has asked for the item after
+    the next (it copies what it keeps), so the arena's pages under older values are given
+    back as the iteration goes: the arena never holds more than two items here."""
     if count <= 0:
         return
     started = None
@@ -330,15 +356,21 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0) -> Iterator[t
                 mine = k + 1
                 yield k, None
             child_alive = True
+            held: list[tuple[int, int]] = []  # (transient) the arena under the values in use
             for k in range(mine, count):  # the child's, in order
                 value = None
                 if child_alive:
                     try:
-                        got, value = read_value(incoming, memory)
+                        (got, value), extent = _read_placed(incoming, memory)
                         if got != k:
                             raise EOFError("the child sent its items out of order")
                     except LOST:
                         child_alive, value = False, None  # it died: this process does the rest
+                    else:
+                        if transient and memory is not None and extent is not None:
+                            held.append(extent)
+                            if len(held) > 2:
+                                memory.release(*held.pop(0))
                 yield k, value
     finally:
         if not reaped:

@@ -225,6 +225,29 @@ def test_a_childs_arrays_come_through_the_arena_or_the_pipe_alike(room: int) -> 
         assert 0 < in_arena < len(from_child)
 
 
+def test_a_transient_share_gives_back_the_arena_under_values_two_items_old() -> None:
+    """With ``transient``, the pages under a value are given back once the item after the
+    next is asked for, never sooner: the value in hand and the one before stay whole."""
+    import time
+    from contextlib import closing
+
+    from rtglint import forking
+
+    size = 1 << 16  # float64s: 512 KiB a value, whole pages
+    kept: list[tuple[int, np.ndarray]] = []
+    with closing(forking.share(24, lambda k: (k, np.full(size, k + 1.0)), 64 << 20, transient=True)) as shared:
+        for k, value in shared:
+            if value is None:
+                time.sleep(0.01)  # this process is slow: the child takes the most
+                continue
+            kept.append((k, value[1]))
+            for _, array in kept[-2:]:  # the value in hand and the one before: whole
+                assert array[0] == array[-1] == array.mean() != 0
+    assert len(kept) >= 4, "the child took too few items"
+    given_back = [k for k, array in kept[:-2] if not array.any()]
+    assert given_back == [k for k, _ in kept[:-2]]  # every older one: its pages freed (zeros)
+
+
 def test_an_arena_that_cannot_be_had_leaves_the_pipe(monkeypatch: pytest.MonkeyPatch) -> None:
     from rtglint import forking
 
@@ -397,16 +420,16 @@ def test_no_child_is_left_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     monkeypatch.setattr(os, "fork", fork)
     from rtglint import forking
 
-    real_read = forking.read_value
+    real_read = forking._read_placed
     seen = [0]
 
-    def interrupted(incoming, *arena):  # type: ignore[no-untyped-def]
+    def interrupted(incoming, arena):  # type: ignore[no-untyped-def]
         seen[0] += 1
         if seen[0] == 2:
             raise KeyboardInterrupt
-        return real_read(incoming, *arena)
+        return real_read(incoming, arena)
 
-    monkeypatch.setattr(forking, "read_value", interrupted)
+    monkeypatch.setattr(forking, "_read_placed", interrupted)
     with pytest.raises(KeyboardInterrupt):
         _findings(path)
     assert children

@@ -80,7 +80,9 @@ def results(data: Buffer, chunks: Sequence[tuple[int, int]],
     the child did not decode comes as its bytes. Close the iterator when done (``with
     contextlib.closing``): that reaps the child, or kills it if it is still running."""
     room = ARENA_PER_BYTE * sum(end - start for start, end in chunks)
-    with closing(forking.share(len(chunks), lambda k: _decode_there(data, chunks[k], decode), room)) as shared:
+    # (transient: each chunk's arrays are copied into the list's columns as they come)
+    with closing(forking.share(len(chunks), lambda k: _decode_there(data, chunks[k], decode), room,
+                               transient=True)) as shared:
         for k, value in shared:
             if value is not None:
                 newlines, packed = value
