@@ -184,9 +184,25 @@ def _checked(rules: Sequence[Rule], document: Document, context: RuleContext, *,
         for rule in rules:
             yield rule, None
         return
-    with closing(forking.share(len(rules), lambda k: list(_check(rules[k], document, context)))) as found:
+    order = _balanced(rules)
+    with closing(forking.share(len(order), lambda k: list(_check(order[k], document, context)))) as found:
         for k, findings in found:
-            yield rules[k], findings
+            yield order[k], findings
+
+
+# The rules that cost the most on a big file, costliest first (measured on the 1M-polygon
+# Maya file: RTG601 sorts every polygon's indices, RTG603 measures every normal, ...).
+_COSTLY = ("RTG601", "RTG603", "RTG605", "RTG604", "RTG208", "RTG301", "RTG405", "RTG302", "RTG303")
+
+
+def _balanced(rules: Sequence[Rule]) -> list[Rule]:
+    """The rules in the order two processes share them best, one from each end: the costly
+    ones at the two ends, taken first, alternately, and the cheap ones in the middle, where
+    the two meet (the report is sorted afterwards: the order changes nothing in it)."""
+    rank = {code: k for k, code in enumerate(_COSTLY)}
+    costly = sorted((rule for rule in rules if rule.code in rank), key=lambda rule: rank[rule.code])
+    cheap = [rule for rule in rules if rule.code not in rank]
+    return costly[0::2] + cheap + costly[1::2][::-1]
 
 
 def _stamp_issue(issue: Issue, options: LintOptions) -> Diagnostic:
