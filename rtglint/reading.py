@@ -38,7 +38,9 @@ _NON_ASCII = re.compile(rb"[\x80-\xff]")
 _LINE_END = re.compile(rb"\r\n|\r|\n")
 # Printable ASCII, TAB, LF and CR: a file of only these (nearly every file) needs no search.
 _PLAIN = bytes([9, 10, 13, *range(0x20, 0x7F)])
-_PLAIN_BUT_CR = bytes([9, 10, *range(0x20, 0x7F)])
+_CAPITALS = bytes(range(0x41, 0x5B))
+_CR_AND_CAPITALS = b"\r" + _CAPITALS
+_PLAIN_BUT_CR_AND_CAPITALS = bytes(b for b in _PLAIN if b not in _CR_AND_CAPITALS)
 UTF8_BOM = b"\xef\xbb\xbf"
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 
@@ -281,21 +283,22 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
     while position < stop:
         end = data.find(b"\n", min(position + PASS_CHUNK, stop) - 1) + 1
         raw = read_range(data, position, end)
-        left = raw.translate(None, _PLAIN_BUT_CR)  # the CRs, and what is not plain text
-        if left and left.translate(None, b"\r"):
+        left = raw.translate(None, _PLAIN_BUT_CR_AND_CAPITALS)  # CRs, capitals, what is not plain
+        if left and left.translate(None, _CR_AND_CAPITALS):
             return None
+        crs = left.count(b"\r") if left else 0
         array = np.frombuffer(raw, dtype=np.uint8)
         starts = np.flatnonzero(array == 10)
-        if left:
-            carriage_returns += len(left)
+        if crs:
+            carriage_returns += crs
             # (a newline at the chunk's start looks at the chunk's last byte, a newline too)
             crlf += int(np.count_nonzero(array[starts - 1] == 13))
         starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
         starts[0] = 0
         checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
-        letters = np.flatnonzero(array > 64)
-        capitals = letters[array[letters] <= 90]  # A-Z
-        if capitals.size:  # only lines that hold a capital can start with one
+        if len(left) > crs:  # only lines that hold a capital can start with one
+            letters = np.flatnonzero(array > 64)
+            capitals = letters[array[letters] <= 90]  # A-Z
             candidates = np.unique(np.searchsorted(starts, capitals, side="right") - 1)
             upper = candidates[_upper_first(raw, array, starts[candidates])]
             tags.append(np.stack((starts[upper] + position, upper + line), axis=1))

@@ -803,3 +803,42 @@ def test_a_folder_of_hostile_inputs_with_jobs(tmp_path):
     assert codes == {"ok.rtg": set(), "random.rtg": {"RTG002"}, "empty.rtg": {"RTG004"},
                      "open.rtg": codes["open.rtg"] | {"RTG102"}, "pipe.rtg": {"RTG001"},
                      "gone.rtg": {"RTG001"}, "loop.rtg": {"RTG001"}, "inner.rtg": {"RTG106"}}
+
+
+def _skips_counted(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    from rtglint.parse import recovery
+
+    calls = [0]
+    real = recovery._Recovery._skip_bad_line
+
+    def counted(self, *args):  # type: ignore[no-untyped-def]
+        calls[0] += 1
+        return real(self, *args)
+
+    monkeypatch.setattr(recovery._Recovery, "_skip_bad_line", counted)
+    return calls
+
+
+# a second object after the flood, with a finding of its own: what follows is still checked
+_AFTER = b"OBJECT_START two v3 p1\nVERTEX local\n0 0 0\n1 0 0\n0 1 0\nPOLYGON\n3 v 0 1 7\nOBJECT_END two\n"
+
+
+@pytest.mark.parametrize("tag, where", [(b"HIERARCHY_LIST H 1 top", b"POLYGON\n3 v 0 1 2\n"),  # misplaced
+                                        (b"FROBNICATE 3", b"OBJECT_END tri\n")])  # unknown, between objects
+def test_a_flood_of_bad_lines_is_skipped_in_steps_not_line_by_line(monkeypatch: pytest.MonkeyPatch,
+                                                                   tag: bytes, where: bytes) -> None:
+    """Past the issue limit (a misplaced tag turns every row after it into a bad line), or
+    past a long run of an unknown tag's data, the lines up to the next tag go in one step:
+    200,000 stray rows in a big file took 25 s one by one, the whole-text parse after it
+    more than a quarter of an hour. The object after them is still checked."""
+    from rtglint.parse import recovery
+
+    rows = b"".join(b"v %d %d %d\n" % (k, k + 1, k + 2) for k in range(30_000))
+    data = PRE.replace(b"NUMBER_OF_OBJECTS 1", b"NUMBER_OF_OBJECTS 2") + TRI_BODY.replace(
+        where, where + tag + b"\n" + rows) + _AFTER
+    calls = _skips_counted(monkeypatch)
+    result = lint_bytes(data, "flood.rtg", LintOptions())
+    assert calls[0] < recovery.MAX_SYNTAX_ISSUES + recovery._QUIET_LINES + 10
+    codes = [d.code for d in result.diagnostics]
+    assert "RTG301" in codes  # the second object's index 7 is out of range: still checked
+    assert codes.count("RTG101") <= recovery.MAX_SYNTAX_ISSUES + 1

@@ -14,6 +14,7 @@ Recovery is line-oriented, like the format:
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,6 +30,9 @@ from rtglint.parse.grammars import parser
 from rtglint.source import SourceText, Span
 
 MAX_SYNTAX_ISSUES = 1000
+_QUIET_LINES = 256  # data lines of an unknown tag skipped one by one before the rest go at once
+# a line whose first word may be a tag (RTG's, or an AnimRTG channel): where a skip stops
+_TAG_LINE = re.compile(r"^[ \t]*(?:[A-Z]|tran|rot|scal|sPiv|rPiv|ltm|localTM|worldTM)", re.MULTILINE)
 _ROW_TERMINALS = {"ROWS"}
 _LIST_TAGS = ("VERTEX", "NORMAL", "TEXCOORD", "COLOR", "POLYGON")
 _CLOSERS = ("OBJECT_END", "END_MATERIAL_LIST", "END_HIERARCHY_LIST", "END_TEXTURE_TABLE",
@@ -81,6 +85,7 @@ class _Recovery:
         self.result = result
         self.quiet_until = -1  # skip-cascade guard: errors before this offset are not reported
         self.data_quiet = -1  # data lines from here on follow an unknown tag: skipped quietly
+        self.quiet_lines = 0  # how many such lines were skipped in a row
 
     # -- reporting ------------------------------------------------------------------------
     def silent(self, offset: int = -1) -> bool:
@@ -215,10 +220,22 @@ class _Recovery:
         """Report the line at ``word`` (unless it is a data line after an unknown tag) and
         move the lexer past it, or past the rest of it when the error is mid-line."""
         line_start, line_end = self._line_bounds(word_start)
+        if at_start and not messages.looks_like_tag(word) and (
+                self.result.stopped or (line_start == self.data_quiet and self.quiet_lines >= _QUIET_LINES)):
+            # nothing more is reported (the limit), or a long run of an unknown tag's data:
+            # the lines up to the next that may start with a tag go in one step, not one by
+            # one through the parser (200,000 stray rows took 25 s that way)
+            found = _TAG_LINE.search(self.text, line_end + 1)
+            resume = found.start() if found else len(self.text)
+            self.data_quiet = resume if line_start == self.data_quiet else self.data_quiet
+            self._skip_to(ip, resume)
+            return True
         if at_start and line_start == self.data_quiet and not messages.looks_like_tag(word):
             self.data_quiet = line_end + 1
+            self.quiet_lines += 1
             self._skip_to(ip, line_end + 1)
             return True
+        self.quiet_lines = 0
         resume = self._classify_word(word, word_start, allowed, state, at_start)
         self._skip_to(ip, resume if resume is not None else
                       (line_end + 1 if at_start else self._line_rest(line_end)))
