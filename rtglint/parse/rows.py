@@ -564,15 +564,22 @@ def _narrowed(numbers: np.ndarray, dtype: type[np.floating]) -> np.ndarray:
 _POWERS_OF_TEN = tuple(10.0**k for k in range(16))  # exact in float64 up to 10**22
 
 
-def _decimals(data: np.ndarray, dots: np.ndarray) -> int | None:
-    """The number of decimals (1 to 15) that follow every point at ``dots`` (at least one)
-    in ``data``, or None unless every point is followed by that many digits and then a
-    blank: so each point is the last of its token, at the same place from its end."""
+def _first_decimals(data: np.ndarray, dots: np.ndarray) -> int | None:
+    """The number of bytes (1 to 15) between the first point at ``dots`` (at least one) and
+    the blank after it, or None (none, or too many, or no room after the last point)."""
     blank = np.flatnonzero(data[dots[0] + 1 : dots[0] + 17] <= 32)
     decimals = int(blank[0]) if blank.size else 0
     if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
         return None
-    if not (data[dots + decimals + 1] <= 32).all():
+    return decimals
+
+
+def _decimals(data: np.ndarray, dots: np.ndarray) -> int | None:
+    """The number of decimals (1 to 15) that follow every point at ``dots`` (at least one)
+    in ``data``, or None unless every point is followed by that many digits and then a
+    blank: so each point is the last of its token, at the same place from its end."""
+    decimals = _first_decimals(data, dots)
+    if decimals is None or not (data[dots + decimals + 1] <= 32).all():
         return None
     for k in range(1, decimals + 1):
         if not (data[dots + k] - 48 < 10).all():  # uint8: bytes below '0' wrap round
@@ -652,11 +659,8 @@ def _fixed_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating
     per_row = dots.reshape(rows, width)
     if not (per_row[:, -1] < ends).all() or not (per_row[1:, 0] > ends[:-1]).all():
         return None  # a line with more or fewer points than numbers
-    blank = np.flatnonzero(data[int(dots[0]) + 1 : int(dots[0]) + 17] <= 32)
-    decimals = int(blank[0]) if blank.size else 0
-    if not 1 <= decimals < len(_POWERS_OF_TEN) or int(dots[-1]) + decimals + 1 >= data.size:
-        return None
-    if not ((data[dots + decimals] > 32).all() and (data[dots + decimals + 1] <= 32).all()
+    decimals = _first_decimals(data, dots)
+    if decimals is None or not ((data[dots + decimals] > 32).all() and (data[dots + decimals + 1] <= 32).all()
             and (np.diff(dots) > decimals + 1).all()):
         return None
     minus = np.flatnonzero(data == 45)
