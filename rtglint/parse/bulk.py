@@ -76,17 +76,23 @@ def scan(raw: bytes) -> BlockTokens:
     return BlockTokens(data, starts, ends, line, rows, row_of, per_row, first)
 
 
+def token_starts(data: np.ndarray) -> np.ndarray:
+    """For each byte of ``data`` (at least one), whether a white-space-separated token
+    starts there: a word byte after a blank one, or at the start."""
+    word = data > 32
+    start = np.empty_like(word)
+    start[0] = word[0]
+    np.greater(word[1:], word[:-1], out=start[1:])
+    return start
+
+
 def tokens_per_line(raw: bytes) -> np.ndarray:
     """How many white-space-separated tokens each line of ``raw`` holds (a last line without
     its newline included), without finding where they are: cheaper than :func:`scan`."""
     data = np.frombuffer(raw, dtype=np.uint8)
     if data.size == 0:
         return np.zeros(0, dtype=np.int32)
-    word = data > 32
-    start = np.empty_like(word)  # a token starts where a word byte follows a blank one
-    start[0] = word[0]
-    np.greater(word[1:], word[:-1], out=start[1:])
-    del word
+    start = token_starts(data)
     newlines = np.flatnonzero(data == 10)
     lines = np.empty(newlines.size + 1, dtype=np.int64)
     lines[0] = 0

@@ -363,6 +363,15 @@ _LED_TEXT = bytes(b if b in _PLAIN_POLYGON else ord("x") for b in range(256)).tr
     bytes.maketrans(b"vnt", b"   "))
 
 
+def _alone(data: np.ndarray, letters: np.ndarray) -> bool:
+    """Whether each one-byte tag at ``letters`` in ``data`` is a token of its own (blanks,
+    or the block's ends, on both sides)."""
+    size = data.size
+    before = data[np.maximum(letters - 1, 0)]
+    after = data[np.minimum(letters + 1, size - 1)]
+    return bool((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all())
+
+
 def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonList | None:
     """A plain block (digits, blanks and the tags ``v``, ``n``, ``t``) whose every line is a
     row that starts with ``v`` (no indentation, no integers before it, no blank line) and
@@ -377,9 +386,7 @@ def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> Polygon
     kind = data[letters]
     if not size or not ((kind == 118) | (kind == 110) | (kind == 116)).all():
         return None  # (a letter that is no tag: the parse would refuse it)
-    before = data[np.maximum(letters - 1, 0)]
-    after = data[np.minimum(letters + 1, size - 1)]
-    if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
+    if not _alone(data, letters):
         return None  # a tag inside a word
     ends = np.flatnonzero(data == 10)  # (a last line without one holds a v too many, or no token)
     rows = int(ends.size)
@@ -392,10 +399,7 @@ def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> Polygon
     row_of = np.cumsum(kind == 118) - 1  # the row of each tag
     if not ((code[1:] > code[:-1]) | (row_of[1:] != row_of[:-1])).all():
         return None  # t before n, or a tag twice
-    word = data > 32
-    starts = np.empty_like(word)
-    starts[0] = word[0]
-    np.greater(word[1:], word[:-1], out=starts[1:])
+    starts = bulk.token_starts(data)
     # the tokens from each tag (a token of its own: checked) up to the next: the tag and its integers
     sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int32).astype(np.int64) - 1
     values = _fromstring_integers(raw.translate(_LED_TEXT))
@@ -427,11 +431,8 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     if size == 0:
         return None
     letters = np.flatnonzero(data > 64)  # v, n and t are the only bytes above the digits
-    if letters.size:
-        before = data[np.maximum(letters - 1, 0)]
-        after = data[np.minimum(letters + 1, size - 1)]
-        if not ((((letters == 0) | (before <= 32)) & ((letters == size - 1) | (after <= 32))).all()):
-            return None  # a tag inside a word
+    if letters.size and not _alone(data, letters):
+        return None  # a tag inside a word
     text = raw
     for old, new in _MARKERS:
         text = text.replace(old, new)
@@ -440,8 +441,7 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
     values = _fromstring_integers(text)
     if values is None:
         return None
-    word = data > 32
-    tokens = int(word[0]) + int(np.count_nonzero(word[1:] > word[:-1]))
+    tokens = int(np.count_nonzero(bulk.token_starts(data)))
     ends = int(np.count_nonzero(data == 10)) + (data[-1] != 10)
     negative = values < 0
     marks = np.flatnonzero(negative)
@@ -544,10 +544,7 @@ def _tailed_polygons(piece: RowPiece, raw: bytes, counters_on: bool, dialect: Di
     values = _marked_values(raw, data, decimals is not None)
     if values is None:
         return None
-    word = data > 32
-    starts = np.empty_like(word)  # where each token starts
-    starts[0] = word[0]
-    np.greater(word[1:], word[:-1], out=starts[1:])
+    starts = bulk.token_starts(data)
     tokens = int(np.count_nonzero(starts))
     line_ends = newlines.size + (data[-1] != 10)
     if decimals is not None and values.size == tokens + line_ends:
