@@ -220,21 +220,24 @@ class _Recovery:
         """Report the line at ``word`` (unless it is a data line after an unknown tag) and
         move the lexer past it, or past the rest of it when the error is mid-line."""
         line_start, line_end = self._line_bounds(word_start)
-        if at_start and not messages.looks_like_tag(word) and (
-                self.result.stopped or (line_start == self.data_quiet and self.quiet_lines >= _QUIET_LINES)):
-            # nothing more is reported (the limit), or a long run of an unknown tag's data:
-            # the lines up to the next that may start with a tag go in one step, not one by
-            # one through the parser (200,000 stray rows took 25 s that way)
-            found = _TAG_LINE.search(self.text, line_end + 1)
-            resume = found.start() if found else len(self.text)
-            self.data_quiet = resume if line_start == self.data_quiet else self.data_quiet
-            self._skip_to(ip, resume)
-            return True
-        if at_start and line_start == self.data_quiet and not messages.looks_like_tag(word):
-            self.data_quiet = line_end + 1
-            self.quiet_lines += 1
-            self._skip_to(ip, line_end + 1)
-            return True
+        if at_start and not messages.looks_like_tag(word):
+            quiet = line_start == self.data_quiet
+            if self.result.stopped or (quiet and self.quiet_lines >= _QUIET_LINES):
+                # nothing more is reported (the limit), or a long run of an unknown tag's
+                # data: the lines up to the next that may start with a tag go in one step,
+                # not one by one through the parser (200,000 stray rows took 25 s that way)
+                found = _TAG_LINE.search(self.text, line_end + 1)
+                resume = found.start() if found else len(self.text)
+            elif quiet:
+                resume = line_end + 1
+                self.quiet_lines += 1
+            else:
+                resume = -1
+            if resume >= 0:
+                if quiet:
+                    self.data_quiet = resume
+                self._skip_to(ip, resume)
+                return True
         self.quiet_lines = 0
         resume = self._classify_word(word, word_start, allowed, state, at_start)
         self._skip_to(ip, resume if resume is not None else

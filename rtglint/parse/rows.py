@@ -139,13 +139,19 @@ def _decoded(pieces: Sequence[RowPiece], fast: Callable[[RowPiece], _Decoded | N
             yield chunk, None if chunk.bad or small else fast(chunk), chunk.stop - chunk.start
 
 
+def _chunk_bounds(data: Buffer, piece: RowPiece) -> list[tuple[int, int]]:
+    """The :data:`CHUNK`-sized chunks of a piece of a file's bytes, to share with a child."""
+    bounds = split.bounds(data, piece.start, piece.stop, CHUNK)
+    # finding the bounds mapped a page (a whole folio of the page cache) at each: the child's
+    # chunks would stay mapped here, in the resident size, as this process never reads them
+    release(data, piece.start, piece.stop)
+    return bounds
+
+
 def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
                     ) -> Iterator[tuple[RowPiece, _Decoded | None, int]]:
     assert piece.data is not None
-    bounds = split.bounds(piece.data, piece.start, piece.stop, CHUNK)
-    # finding the bounds mapped a page (a whole folio of the page cache) at each: the child's
-    # chunks would stay mapped here, in the resident size, as this process never reads them
-    release(piece.data, piece.start, piece.stop)
+    bounds = _chunk_bounds(piece.data, piece)
 
     def in_child(raw: bytes) -> RowTable | PolygonList | None:
         return fast(RowPiece("", 0, False, 0, -1, raw))
@@ -289,12 +295,11 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
     if data is None or piece.end < 0 or size < split.SPLIT_AT or not forking.usable():
         return None
     source = check.source
-    bounds = split.bounds(data, piece.start, piece.stop, CHUNK)
+    bounds = _chunk_bounds(data, piece)
     starts = [source.file_line_at(start) for start, _ in bounds]
     last = source.file_line_at(piece.stop)
     if last is None or any(line is None for line in starts) or starts[0] != piece.line:
         return None  # (the last: never expected, the checkpoints and the parser agree)
-    release(data, piece.start, piece.stop)  # (see _decoded_in_two)
     firsts = [int(line) - piece.line for line in starts]  # type: ignore[arg-type]
     lines = [*firsts[1:], last - piece.line]  # each chunk's end, in lines of the list
     itemsize = np.dtype(dtype).itemsize
