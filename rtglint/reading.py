@@ -7,7 +7,8 @@ A large file is read through a memory map (:func:`load`) and, when it is plain A
 kind of line end, decoded *hollowed* (:func:`hollowed`): one pass over its bytes, 1 MiB at a
 time, checks them and finds its row lists, and the text the parser gets leaves out the
 inside of every big list (see :mod:`rtglint.source`). Neither a ``bytes`` copy of the file
-nor a ``str`` of it is ever made; what the pass has read is released again.
+nor a ``str`` of it is made (unless no list is big enough to leave out: then the ``str`` is
+the text); what the pass has read is released again.
 """
 
 from __future__ import annotations
@@ -64,7 +65,7 @@ def _escaped(raw: bytes) -> str:
     return "".join(f"\\x{b:02x}" for b in raw)
 
 
-MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped and may be hollowed
+MAP_AT = 1 << 20  # files from 1 MiB on are memory-mapped and may be hollowed
 HOLLOW_AT = 1 << 18  # a list's rows from 256 KiB on are left out of a hollowed text
 PASS_CHUNK = 1 << 20  # the reading pass looks at 1 MiB at a time
 _LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
@@ -181,9 +182,9 @@ def _newline_issue(data: bytes, carriage_returns: int, bare_crs: int, newlines: 
 
 
 def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText | None:
-    """The hollowed text of ``data``, or None when the file is not plain ASCII ending in a
-    newline with LF or CRLF line ends only (or has no list worth leaving out): such a file
-    is decoded the ordinary way, which reports what is unusual about it."""
+    """The hollowed text of ``data`` (its whole text where no list is worth leaving out),
+    or None when the file is not plain ASCII ending in a newline with LF or CRLF line ends
+    only: such a file is decoded the ordinary way, which reports what is unusual about it."""
     size = len(data)
     if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
         return None
@@ -206,7 +207,12 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
         gaps.append(np.array([[tags[-1, 0], tags[-1, 1], size, line]], dtype=np.int64))
     hollows = _hollows(data, np.concatenate(gaps), hollow_at)
     if not hollows:
-        return None
+        # No list worth leaving out (a file of many small objects): the whole text, which
+        # the pass has found plain, with one kind of line end and a last newline: what the
+        # ordinary way would decode, without its second look at every byte.
+        text = str(data, "latin-1")
+        release(data, 0, size)
+        return DecodedText(SourceText(text, path), [])
     pieces: list[str] = []
     records: list[Hollow] = []
     at = text_at = 0

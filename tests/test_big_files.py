@@ -99,6 +99,29 @@ def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
         assert _findings(tmp_path / name) == expected[name]
 
 
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
+def test_a_mapped_file_without_big_lists_is_decoded_whole_with_the_same_findings(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str) -> None:
+    # many objects whose lists are all below HOLLOW_AT: nothing to leave out
+    text = _variants(generate.maya(2000, objects=40).replace("\r\n", "\n"))[name]
+    path = tmp_path / "many.rtg"
+    path.write_bytes(text.encode("latin-1"))
+    monkeypatch.setattr(reading, "MAP_AT", 1 << 60)
+    expected = _findings(path)
+    if name in ("findings", "bad_row", "stray_tag"):
+        assert expected
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    decoded = reading.decode(data, str(path))
+    assert decoded.source is not None and not decoded.source.hollows
+    if name != "no_final_newline":  # that one is decoded the ordinary way, which adds the newline
+        assert reading.hollowed(data, str(path)) is not None
+        assert decoded.source.text == text
+    assert _findings(path) == expected
+
+
 def _read(path: Path) -> tuple[object, ...]:
     with open(path, "rb") as handle:
         data = reading.load(handle, path.stat().st_size)
