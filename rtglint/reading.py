@@ -3,12 +3,14 @@
 RTG is line-oriented ASCII. The text is decoded as latin-1 so that every byte stays one
 character (columns stay byte columns, and nothing is lost); what is not ASCII is reported.
 
-A large file is read through a memory map (:func:`load`) and, when it is plain ASCII with one
-kind of line end, decoded *hollowed* (:func:`hollowed`): one pass over its bytes, 1 MiB at a
-time, checks them and finds its row lists, and the text the parser gets leaves out the
-inside of every big list (see :mod:`rtglint.source`). Neither a ``bytes`` copy of the file
-nor a ``str`` of it is made (unless no list is big enough to leave out: then the ``str`` is
-the text); what the pass has read is released again.
+A file of a megabyte or more, when it is plain ASCII with one kind of line end, is decoded
+*hollowed* (:func:`hollowed`): one pass over its bytes, 1 MiB at a time, checks them and
+finds its row lists, and the text the parser gets leaves out the inside of every big list
+(see :mod:`rtglint.source`). A big file is read through a memory map (:func:`load`): then
+neither a ``bytes`` copy of the file nor a ``str`` of it is made (unless no list is big
+enough to leave out: then the ``str`` is the text), and what the pass has read is released
+again. A smaller one is read into ``bytes``, which a file cut short while it is read cannot
+turn into a fault (a memory map past the new end of a file raises SIGBUS).
 """
 
 from __future__ import annotations
@@ -65,7 +67,8 @@ def _escaped(raw: bytes) -> str:
     return "".join(f"\\x{b:02x}" for b in raw)
 
 
-MAP_AT = 1 << 20  # files from 1 MiB on are memory-mapped and may be hollowed
+MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped (a smaller one is read)
+HOLLOWED_AT = 1 << 20  # files from 1 MiB on are decoded hollowed where they allow
 HOLLOW_AT = 1 << 18  # a list's rows from 256 KiB on are left out of a hollowed text
 PASS_CHUNK = 1 << 20  # the reading pass looks at 1 MiB at a time
 _LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
@@ -87,8 +90,9 @@ def load(handle: BinaryIO, size: int) -> Buffer:
 
 def decode(data: Buffer, path: str, *, hollow_at: int | None = None) -> DecodedText:
     """Decode ``data`` for parsing, reporting RTG002, RTG003 and RTG005 as issues. A memory
-    map (or ``hollow_at``, in tests) asks for a hollowed text where the file allows one."""
-    if isinstance(data, mmap.mmap) or hollow_at is not None:
+    map, ``data`` of :data:`HOLLOWED_AT` bytes or more, or ``hollow_at`` (in tests) asks for
+    a hollowed text where the file allows one."""
+    if isinstance(data, mmap.mmap) or len(data) >= HOLLOWED_AT or hollow_at is not None:
         decoded = hollowed(data, path, hollow_at or HOLLOW_AT)
         if decoded is not None:
             return decoded

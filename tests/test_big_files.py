@@ -52,19 +52,27 @@ def _variants(base: str) -> dict[str, str]:
     return out
 
 
+@pytest.mark.parametrize("loaded", ["mapped", "read"])
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
 def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                               name: str) -> None:
+                                               name: str, loaded: str) -> None:
     text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
     path = tmp_path / "big.rtg"
     path.write_bytes(text.encode("latin-1"))
+    monkeypatch.setattr(reading, "HOLLOWED_AT", 1 << 60)
     expected = _findings(path)
     if name in ("findings", "bad_row", "stray_tag"):
         assert expected
-    monkeypatch.setattr(reading, "MAP_AT", 1)
+    if loaded == "mapped":
+        monkeypatch.setattr(reading, "MAP_AT", 1)
+    else:  # read into bytes, and hollowed all the same
+        monkeypatch.setattr(reading, "HOLLOWED_AT", 1)
     monkeypatch.setattr(reading, "HOLLOW_AT", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     monkeypatch.setattr(rows, "CHUNK", 4096)
+    if loaded == "read" and name != "no_final_newline":
+        source = reading.decode(path.read_bytes(), str(path)).source
+        assert source is not None and source.hollows
     assert _findings(path) == expected
 
 
@@ -106,7 +114,7 @@ def test_a_mapped_file_without_big_lists_is_decoded_whole_with_the_same_findings
     text = _variants(generate.maya(2000, objects=40).replace("\r\n", "\n"))[name]
     path = tmp_path / "many.rtg"
     path.write_bytes(text.encode("latin-1"))
-    monkeypatch.setattr(reading, "MAP_AT", 1 << 60)
+    monkeypatch.setattr(reading, "HOLLOWED_AT", 1 << 60)
     expected = _findings(path)
     if name in ("findings", "bad_row", "stray_tag"):
         assert expected
