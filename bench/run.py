@@ -117,18 +117,25 @@ def bench_files(files: Sequence[Path], reader: Path | None, rounds: int) -> list
     return rows
 
 
-def bench_startup(rounds: int) -> list[str]:
+def bench_startup(rounds: int, out: Path) -> list[str]:
     """``rtglint check --format concise`` on a 5 KB file against ``python -c "import lark"``,
     alternately (so that a busy moment of the machine hits both), ``3 × rounds`` runs each
     (at least 7) after one warm-up run of each. Both run with Python writing bytecode, as an
     installed package does: with PYTHONDONTWRITEBYTECODE set, an editable install would
-    compile every module of the package again on every run."""
+    compile every module of the package again on every run. The target is measured on runs
+    that lint (``--no-cache``); where the build has a cache, the same command with a warm
+    cache (the file unchanged since the warm-up) is shown too, as a second ratio."""
     target = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
     no_cache = _no_cache()
     commands = {
         "lark": [sys.executable, "-c", "import lark"],
         "rtglint": rtglint_argv("check", "--format", "concise", *no_cache, str(target)),
     }
+    if no_cache:
+        cache_dir = out / "startup_cache"
+        shutil.rmtree(cache_dir, ignore_errors=True)
+        commands["cached"] = rtglint_argv("check", "--format", "concise", "--cache-dir", str(cache_dir),
+                                          str(target))
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     for command in commands.values():  # warm-up: bytecode, the parser cache
         subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
@@ -138,14 +145,20 @@ def bench_startup(rounds: int) -> list[str]:
             walls[name].append(run_once(command, env=env).wall)
     lark, lint = walls["lark"], walls["rtglint"]
     ratio = statistics.median(lint) / statistics.median(lark)
-    return [
+    rows = [
         "| start-up | median s (min–max) |",
         "|---|---|",
         f"| python -c 'import lark' | {statistics.median(lark):.3f} ({min(lark):.3f}–{max(lark):.3f}) |",
-        f"| rtglint check --format concise {target.name} | {statistics.median(lint):.3f} "
-        f"({min(lint):.3f}–{max(lint):.3f}) |",
+        f"| rtglint check --format concise {' '.join(no_cache + [target.name])} | "
+        f"{statistics.median(lint):.3f} ({min(lint):.3f}–{max(lint):.3f}) |",
         f"| ratio (target ≤ 1.5) | {ratio:.2f} |",
     ]
+    if "cached" in walls:
+        cached = walls["cached"]
+        rows += [f"| the same with a warm cache (no `--no-cache`) | {statistics.median(cached):.3f} "
+                 f"({min(cached):.3f}–{max(cached):.3f}) |",
+                 f"| ratio, warm cache | {statistics.median(cached) / statistics.median(lark):.2f} |"]
+    return rows
 
 
 LINEAR_MB = (1, 15, 160)  # the sizes the linear-cost target names
@@ -276,7 +289,7 @@ def main() -> None:
     if args.linear:
         report += ["", "## Linear cost", "", *bench_linear(args.out, args.rounds, args.linear)]
     if not args.skip_startup:
-        report += ["", "## Start-up", "", *bench_startup(args.rounds)]
+        report += ["", "## Start-up", "", *bench_startup(args.rounds, args.out)]
     if not args.skip_batch:
         report += ["", "## Batches and cache", "", *bench_batch(args.out, args.rounds, args.batch)]
     text = "\n".join(report) + "\n"

@@ -46,7 +46,7 @@ def test_run_script_produces_its_table(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr
     report = (tmp_path / "report.md").read_text()
     assert "| maya_200.rtg |" in report and "rtglint/C" in report
-    assert "ratio (target ≤ 1.5)" in report
+    assert "ratio (target ≤ 1.5)" in report and "ratio, warm cache" in report
     assert "## Linear cost" in report and "MB/s beyond the start-up" in report
 
 
