@@ -759,9 +759,10 @@ def run() -> None:
       lark, typer and the rules allocates some 50,000 objects, and the default threshold
       runs the cyclic collector about 80 times over them (mypy raises it for the same
       reason). Linting creates few cycles; peak memory is the same.
-    * :func:`gc.freeze` at the end: the interpreter collects garbage again while it tears
-      the modules down at exit, walking every object numpy, lark and typer created;
-      frozen, they are left to the end of the process.
+    * No tear-down of the interpreter at the end (:func:`_end`): the exit functions run and
+      the output is flushed, then the process ends. Freeing every module and array one by
+      one took 8 ms after a 5 KB file and about 40 ms after the 1M-polygon one; the system
+      takes the memory back at once.
     """
     import gc
 
@@ -769,5 +770,28 @@ def run() -> None:
     gc.set_threshold(100_000, *gc.get_threshold()[1:])
     try:
         main()
-    finally:
-        gc.freeze()
+    except SystemExit as done:
+        _end(done.code)
+    _end(0)  # pragma: no cover - main ends with SystemExit
+
+
+def _end(code: object) -> NoReturn:
+    """End the process with the status ``code`` means to :class:`SystemExit`, as the
+    interpreter would but without tearing it down: exit functions (:mod:`atexit`) run, the
+    standard streams are flushed, and then :func:`os._exit`."""
+    import atexit
+
+    if code is None:
+        status = 0
+    elif isinstance(code, int):
+        status = code
+    else:
+        print(code, file=sys.stderr)
+        status = 1
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe or stream: what is left is lost
+            status = status or 1
+    os._exit(status)

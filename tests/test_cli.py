@@ -497,6 +497,39 @@ def test_process_rules(launcher: list[str], tmp_path: Path) -> None:
     ]
 
 
+def test_process_output_is_whole_when_the_process_ends_without_tear_down(
+        launcher: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # far more output than a pipe's buffer: all of it is flushed before the process ends
+    monkeypatch.delenv("PYTHONUNBUFFERED", raising=False)  # output buffered, as a user's is
+    sys.path.insert(0, str(REPO / "bench"))
+    try:
+        import generate
+    finally:
+        sys.path.remove(str(REPO / "bench"))
+    lines = generate.maya(3000).split("\r\n")
+    vertex = next(i for i, line in enumerate(lines) if line.startswith("VERTEX"))
+    for k in range(vertex + 1, vertex + 3001):  # a non-finite value in each of 3000 rows
+        lines[k] = "nan " + lines[k].split(maxsplit=1)[1]
+    (tmp_path / "many.rtg").write_text("\r\n".join(lines))
+    done = run(launcher, "check", "--no-cache", "--format", "json", "many.rtg", cwd=tmp_path)
+    assert done.returncode == 1, done.stderr
+    assert len(done.stdout) > 1 << 18
+    report = json.loads(done.stdout)
+    assert len(report["files"][0]["diagnostics"]) >= 3000
+
+
+@pytest.mark.parametrize(("code", "status", "message"), [(None, 0, ""), (3, 3, ""), ("stopped", 1, "stopped\n")])
+def test_the_end_of_a_process_keeps_what_system_exit_means(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                           code: object, status: int, message: str) -> None:
+    monkeypatch.delenv("PYTHONUNBUFFERED", raising=False)
+    program = ("import atexit, sys\nfrom rtglint.cli import _end\n"
+               "atexit.register(lambda: print('exit function', file=sys.stderr))\n"
+               f"sys.stdout.write('x' * 100000)\nsys.stdout.write('end')\n_end({code!r})\n")
+    done = run([sys.executable, "-c", program], cwd=tmp_path)
+    assert (done.returncode, len(done.stdout), done.stdout[-3:]) == (status, 100003, "end")
+    assert done.stderr == message + "exit function\n"
+
+
 # --- the real Maya corpus (needs the parser and the rules) ----------------------------
 
 
