@@ -46,12 +46,19 @@ class Sample:
 TIME = shutil.which("time") if Path("/usr/bin/time").exists() else None
 
 
+# with PYTHONDONTWRITEBYTECODE set, an editable install would compile every module it
+# changed again on every run
+WITH_BYTECODE = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run_once(
     argv: Sequence[str], stdout: int | None = subprocess.DEVNULL, env: dict[str, str] | None = None
 ) -> Sample:
     """Wall time and peak RSS of one run. The RSS comes from GNU time when present: a child's
-    ``ru_maxrss`` from ``wait4`` starts at the parent's RSS at fork on Linux."""
+    ``ru_maxrss`` from ``wait4`` starts at the parent's RSS at fork on Linux. Python writes
+    bytecode, as an installed package does (:data:`WITH_BYTECODE`)."""
     command = list(argv)
+    env = WITH_BYTECODE if env is None else env
     if TIME:
         command = ["/usr/bin/time", "-f", "%M", "-o", "/dev/stderr", *command]
     start = time.perf_counter()
@@ -120,9 +127,7 @@ def bench_files(files: Sequence[Path], reader: Path | None, rounds: int) -> list
 def bench_startup(rounds: int, out: Path) -> list[str]:
     """``rtglint check --format concise`` on a 5 KB file against ``python -c "import lark"``,
     alternately (so that a busy moment of the machine hits both), ``3 × rounds`` runs each
-    (at least 7) after one warm-up run of each. Both run with Python writing bytecode, as an
-    installed package does: with PYTHONDONTWRITEBYTECODE set, an editable install would
-    compile every module of the package again on every run. The target is measured on runs
+    (at least 7) after one warm-up run of each (it writes the bytecode). The target is measured on runs
     that lint (``--no-cache``); where the build has a cache, the same command with a warm
     cache (the file unchanged since the warm-up) is shown too, as a second ratio."""
     target = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
@@ -136,13 +141,12 @@ def bench_startup(rounds: int, out: Path) -> list[str]:
         shutil.rmtree(cache_dir, ignore_errors=True)
         commands["cached"] = rtglint_argv("check", "--format", "concise", "--cache-dir", str(cache_dir),
                                           str(target))
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     for command in commands.values():  # warm-up: bytecode, the parser cache
-        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=WITH_BYTECODE)
     walls: dict[str, list[float]] = {name: [] for name in commands}
     for _ in range(max(7, rounds * 3)):
         for name, command in commands.items():
-            walls[name].append(run_once(command, env=env).wall)
+            walls[name].append(run_once(command).wall)
     lark, lint = walls["lark"], walls["rtglint"]
     ratio = statistics.median(lint) / statistics.median(lark)
     rows = [
@@ -200,7 +204,7 @@ def bench_linear(out: Path, rounds: int, sizes_mb: Sequence[float] = LINEAR_MB) 
 
 
 def _has_option(option: str) -> bool:
-    result = subprocess.run(rtglint_argv("check", "--help"), capture_output=True, text=True)
+    result = subprocess.run(rtglint_argv("check", "--help"), capture_output=True, text=True, env=WITH_BYTECODE)
     return option in result.stdout
 
 
