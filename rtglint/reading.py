@@ -29,6 +29,7 @@ from rtglint.source import (
     Span,
     read_range,
     release,
+    release_around,
 )
 
 if TYPE_CHECKING:
@@ -222,6 +223,7 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     at = text_at = 0
     for start, end, lines in hollows:
         pieces.append(data[at:start].decode("latin-1"))
+        release_around(data, at, start)  # (the pieces are scattered: their pages would pile up)
         text_at += start - at
         stand_in = f"\x00{lines - 1}\n"
         pieces.append(stand_in)
@@ -358,5 +360,6 @@ def _hollows(data: Buffer, gaps: np.ndarray, hollow_at: int) -> list[tuple[int, 
         if second <= 0 or stop - second < hollow_at:
             continue
         second_line = number + data[start:second].count(b"\n")
+        release_around(data, start, second)  # (a file of many lists: many scattered reads)
         out.append((second, stop, stop_line - second_line))
     return out

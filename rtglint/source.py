@@ -75,6 +75,13 @@ def release(data: Buffer, start: int, end: int) -> None:
             pass
 
 
+def release_around(data: Buffer, start: int, end: int) -> None:
+    """:func:`release` of ``data[start:end]`` and of what the kernel mapped around it at a
+    touch there: a large folio of the page cache is mapped whole (up to :data:`_AROUND`
+    bytes). For the scattered reads a memory map's pages would otherwise pile up from."""
+    release(data, max(0, start - _AROUND), min(len(data), end + _AROUND))
+
+
 @cache
 def _malloc_trim() -> Callable[[int], int] | None:
     if not sys.platform.startswith("linux"):
@@ -182,7 +189,9 @@ class SourceText:
             if offsets.size and int(offsets[0]) <= offset:
                 index = int(np.searchsorted(offsets, offset, side="right")) - 1
                 start = int(offsets[index])
-                return first + index * CHECKPOINT + self.data[start:offset].count(b"\n")
+                line = first + index * CHECKPOINT + self.data[start:offset].count(b"\n")
+                release_around(self.data, start, offset)
+                return line
         return None
 
     def _file_line(self, line: int) -> str:
@@ -204,9 +213,7 @@ class SourceText:
         if end < 0:
             end = len(data)
         text = data[start:end].decode("latin-1").rstrip("\r")
-        # the pages read, and those the kernel mapped around them (a large folio of the page
-        # cache is mapped whole): the file's pages never pile up in the resident size
-        release(data, max(0, int(offsets[index]) - _AROUND), min(len(data), end + _AROUND))
+        release_around(data, int(offsets[index]), end)  # the file's pages never pile up
         return text
 
     # -- line index -----------------------------------------------------------------------

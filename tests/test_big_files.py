@@ -778,3 +778,43 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
 
 
 RowTableFields = ("values", "widths", "has_counter", "counters", "lines", "valid")
+
+
+def test_scattered_reads_of_a_map_release_the_folios_around_them(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The kernel maps a large folio of the page cache whole (up to 2 MiB) at one touch, so
+    # every scattered read of a memory map gives back what lies around it too: the text
+    # between the lists, each list's first row, and a line found from the checkpoints.
+    from rtglint import source as source_module
+
+    text = generate.maya(30000, objects=60).replace("\r\n", "\n")  # 7 MB: more than 2 x 2 MiB
+    path = tmp_path / "many.rtg"
+    path.write_bytes(text.encode())
+    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "HOLLOW_AT", 4096)
+    released: list[tuple[int, int]] = []
+    real = source_module.release
+
+    def recorded(data: object, start: int, end: int) -> None:
+        released.append((start, end))
+        real(data, start, end)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(source_module, "release", recorded)
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    hollowed = reading.decode(data, str(path)).source
+    assert hollowed is not None and len(hollowed.hollows) > 30
+
+    def covered(start: int, end: int) -> bool:  # by a release of its own, not of the whole file
+        return any(a <= max(0, start - (1 << 21)) and min(len(text), end + (1 << 21)) <= b
+                   for a, b in released if (a, b) != (0, len(text)))
+
+    at = 0
+    for hollow in hollowed.hollows:  # the text kept between two hollows, read from the map
+        assert covered(at, hollow.file_start), (at, hollow.file_start)
+        at = hollow.file_end
+    released.clear()
+    offset = text.index("POLYGON", len(text) // 2)
+    line = hollowed.file_line_at(offset)
+    assert line == text.count("\n", 0, offset) + 1
+    assert covered(offset, offset)

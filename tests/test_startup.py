@@ -241,9 +241,13 @@ def test_the_project_pyproject_needs_no_parsing() -> None:
 # --- the process entry point -----------------------------------------------------------------
 
 ENTRY = (
-    "import atexit, gc, os, sys\n"
+    "import atexit, os, sys\n"
     "from rtglint.cli import run\n"
-    "atexit.register(lambda: print(os.environ.get('OPENBLAS_NUM_THREADS'), gc.get_freeze_count() > 0))\n"
+    "class Torn:\n"
+    "    def __del__(self):\n"
+    "        print('torn down')\n"
+    "kept = Torn()  # freed by a tear-down of the interpreter, which the entry point skips\n"
+    "atexit.register(lambda: print(os.environ.get('OPENBLAS_NUM_THREADS'), 'exit functions ran'))\n"
     "sys.argv = ['rtglint', *sys.argv[1:]]\n"
     "run()\n"
 )
@@ -262,7 +266,8 @@ def test_the_entry_point_keeps_the_status_and_a_users_blas_threads(
         cwd=tmp_path, capture_output=True, text=True, timeout=120, env=env,
     )
     assert done.returncode == 2
-    assert done.stdout.splitlines()[-1] == f"{seen} True"
+    assert done.stdout.splitlines()[-1] == f"{seen} exit functions ran"
+    assert "torn down" not in done.stdout
     assert "RTG001" in done.stdout
 
 
