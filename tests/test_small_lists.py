@@ -82,3 +82,35 @@ def test_counters_rgba_and_ngons_among_many_lists():
     body = (b"VERTEX\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 1 1 0\nCOLOR\n0 255 0 0\n1 0 255 0 255\n"
             b"NORMAL\n0 0 0 1\nTEXCOORD\n0 0.5 0.5\nPOLYGON\n0 4 v 0 1 3 2 n 0 0 0 0 t 0 0 0 0\n")
     assert_same_document(_objects([body] * 25, counters="on"))
+
+
+def _medium_body(rows: int, odd: bytes = b"") -> bytes:
+    """An object with lists of a few KB: above the row-by-row path's size, gathered still."""
+    vertex = b"".join(b"%d.500000 %d.250000 -0.125000\n" % (k, k % 7) for k in range(rows))
+    texcoord = b"".join(b"0.%06d 0.500000\n" % k for k in range(rows))
+    polygon = b"".join(b"3 v %d %d %d t %d %d %d\n" % (k, k + 1, k + 2, k, k + 1, k + 2) for k in range(rows - 2))
+    return b"VERTEX\n" + vertex + odd + b"TEXCOORD\n" + texcoord + b"POLYGON\n" + polygon
+
+
+def test_lists_of_a_few_kilobytes_keep_the_dtype_they_get_alone():
+    from rtglint.parse.rows import SMALL
+    from rtglint.parse.small_lists import GATHER_BELOW
+
+    body = _medium_body(120)
+    assert SMALL < body.index(b"TEXCOORD") < GATHER_BELOW  # the VERTEX list: gathered, not small
+    data = _objects([body] * 30 + [_medium_body(20)] * 5)
+    assert_same_document(data)
+    doc = _build(data, None)
+    assert doc is not None
+    assert doc.objects[0].vertex is not None and doc.objects[0].vertex.rows.values.dtype.name == "float32"
+    assert doc.objects[-1].vertex is not None and doc.objects[-1].vertex.rows.values.dtype.name == "float64"
+
+
+def test_a_value_float32_cannot_hold_among_gathered_lists():
+    big = _medium_body(120, odd=b"1e39 0.000000 0.000000\n")
+    data = _objects([_medium_body(120)] * 20 + [big] + [_medium_body(120)] * 20)
+    assert_same_document(data)
+    doc = _build(data, None)
+    assert doc is not None
+    dtypes = [obj.vertex.rows.values.dtype.name for obj in doc.objects if obj.vertex is not None]
+    assert dtypes == ["float32"] * 20 + ["float64"] + ["float32"] * 20

@@ -1,8 +1,9 @@
 """The small lists of a document, decoded together.
 
-A list of a few rows costs more in numpy's set-up than in its rows, and the row-by-row
-path costs a Python loop per row; a file of 10^5 one-polygon objects has 2·10^5 such
-lists. So the builder hands every small, single-token list to :class:`SmallLists` and the
+A list of a few hundred rows costs more in numpy's set-up (about 0.1 ms a list) than in
+its rows, and the row-by-row path costs a Python loop per row; a file of 10^5 one-polygon
+objects has 2·10^5 such lists. So the builder hands every single-token list below
+:data:`GATHER_BELOW` to :class:`SmallLists` and the
 lists of one kind (same width, same counter flag) are decoded in one bulk call over their
 rows joined end to end (each list's text ends at a line end, so no row runs into the
 next), then cut back into one table per list (when a rule first asks for it: ``RowCut``), each
@@ -26,10 +27,14 @@ from rtglint.dialect import Dialect
 from rtglint.model.document import RowCut
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.polygons import _decode_polygon_block, decode_polygons
-from rtglint.parse.rows import SMALL, RowCheck, RowPiece, _decode_block, decode_rows
+from rtglint.parse.rows import _VALUE_DTYPE, SMALL, RowCheck, RowPiece, _decode_block, decode_rows
 
 Table = RowTable | PolygonList
 _FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
+# Lists below 16 KiB are gathered: decoded alone, such a list costs about as much in set-up
+# as in its rows (10^4 objects of 10 polygons: 1.95 -> 1.41 s; 100 objects of 120: 89 -> 54
+# ms; lists of 25 KB and more, gathered, were no faster).
+GATHER_BELOW = 1 << 14
 
 
 @dataclass(slots=True)
@@ -48,6 +53,9 @@ class _Kind:
     width: int  # 0: POLYGON
     max_width: int
     counters_on: bool
+    # the values' dtype the list gets alone: float64 below SMALL (the row-by-row path), else
+    # float32 for VERTEX and TEXCOORD (the bulk decoders, when every value fits)
+    dtype: type[np.floating]
     lists: list[Pending] = field(default_factory=list)
 
 
@@ -57,7 +65,8 @@ def gatherable(pieces: Sequence[RowPiece]) -> bool:
     if len(pieces) != 1:
         return False
     piece = pieces[0]
-    return not piece.bad and piece.stop - piece.start < SMALL and piece.text.find("\x00", piece.start, piece.stop) < 0
+    return (not piece.bad and piece.stop - piece.start < GATHER_BELOW
+            and piece.text.find("\x00", piece.start, piece.stop) < 0)
 
 
 class SmallLists:
@@ -65,19 +74,21 @@ class SmallLists:
 
     def __init__(self, dialect: Dialect) -> None:
         self.dialect = dialect
-        self.kinds: dict[tuple[str, int, int, bool], _Kind] = {}
+        self.kinds: dict[tuple[str, int, int, bool, type[np.floating]], _Kind] = {}
         # per list kind: each table decoded in one go, its lists, and the first row of each
         self.joined: dict[str, list[tuple[Table, list[Pending], np.ndarray]]] = {}
 
     def rows(self, name: str, piece: RowPiece, width: int, max_width: int, counters_on: bool,
              check: RowCheck, owner: int) -> Pending:
         """A ``name`` list (vertex, color, normal, texcoord) of object ``owner``."""
-        return self._add((name, width, max_width, counters_on), piece, check, owner)
+        dtype = np.float64 if piece.stop - piece.start < SMALL else _VALUE_DTYPE.get(check.list_tag, np.float64)
+        return self._add((name, width, max_width, counters_on, dtype), piece, check, owner)
 
     def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck, owner: int) -> Pending:
-        return self._add(("polygon", 0, 0, counters_on), piece, check, owner)
+        return self._add(("polygon", 0, 0, counters_on, np.float64), piece, check, owner)
 
-    def _add(self, key: tuple[str, int, int, bool], piece: RowPiece, check: RowCheck, owner: int) -> Pending:
+    def _add(self, key: tuple[str, int, int, bool, type[np.floating]], piece: RowPiece, check: RowCheck,
+             owner: int) -> Pending:
         kind = self.kinds.get(key)
         if kind is None:
             kind = self.kinds[key] = _Kind(*key)
@@ -98,7 +109,9 @@ class SmallLists:
         joined = RowPiece("".join(texts), 0)
         whole: Table | None
         if kind.width:
-            whole = _decode_block(joined, kind.width, kind.max_width, kind.counters_on)
+            whole = _decode_block(joined, kind.width, kind.max_width, kind.counters_on, kind.dtype)
+            if whole is not None and whole.values.dtype != kind.dtype:
+                whole = None  # a value float32 cannot hold: that list alone keeps float64
         else:
             whole = _decode_polygon_block(joined, kind.counters_on, self.dialect)
         if whole is None or len(whole) == 0:
