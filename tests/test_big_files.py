@@ -52,17 +52,25 @@ def _variants(base: str) -> dict[str, str]:
     return out
 
 
-@pytest.mark.parametrize("loaded", ["mapped", "read"])
-@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
-def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                               name: str, loaded: str) -> None:
-    text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
-    path = tmp_path / "big.rtg"
+def _variant_and_findings(path: Path, monkeypatch: pytest.MonkeyPatch, name: str,
+                          objects: int = 1) -> tuple[str, list[tuple[object, ...]]]:
+    """Variant ``name`` of a 2000-polygon Maya file written to ``path``, and its findings
+    the ordinary way (never hollowed)."""
+    text = _variants(generate.maya(2000, objects=objects).replace("\r\n", "\n"))[name]
     path.write_bytes(text.encode("latin-1"))
     monkeypatch.setattr(reading, "HOLLOWED_AT", 1 << 60)
     expected = _findings(path)
     if name in ("findings", "bad_row", "stray_tag"):
         assert expected
+    return text, expected
+
+
+@pytest.mark.parametrize("loaded", ["mapped", "read"])
+@pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
+def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                               name: str, loaded: str) -> None:
+    path = tmp_path / "big.rtg"
+    _, expected = _variant_and_findings(path, monkeypatch, name)
     if loaded == "mapped":
         monkeypatch.setattr(reading, "MAP_AT", 1)
     else:  # read into bytes, and hollowed all the same
@@ -111,13 +119,8 @@ def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
 def test_a_mapped_file_without_big_lists_is_decoded_whole_with_the_same_findings(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, name: str) -> None:
     # many objects whose lists are all below HOLLOW_AT: nothing to leave out
-    text = _variants(generate.maya(2000, objects=40).replace("\r\n", "\n"))[name]
     path = tmp_path / "many.rtg"
-    path.write_bytes(text.encode("latin-1"))
-    monkeypatch.setattr(reading, "HOLLOWED_AT", 1 << 60)
-    expected = _findings(path)
-    if name in ("findings", "bad_row", "stray_tag"):
-        assert expected
+    text, expected = _variant_and_findings(path, monkeypatch, name, objects=40)
     monkeypatch.setattr(reading, "MAP_AT", 1)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     with open(path, "rb") as handle:
