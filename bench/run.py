@@ -171,8 +171,10 @@ _MAYA_MB_PER_POLYGON = 266.56 / 1e6  # generate.maya: one object, n-gons, CRLF
 
 def bench_linear(out: Path, rounds: int, sizes_mb: Sequence[float] = LINEAR_MB) -> list[str]:
     """MB/s of ``rtglint check --format json`` on one-object Maya files of about 1, 15 and
-    160 MB, round-robin with the same command on a 5 KB file (the start-up): MB/s as run,
-    and MB/s of the time beyond the start-up (what each further megabyte costs)."""
+    160 MB, round-robin with the same command on a 5 KB file (the start-up), ``3 × rounds``
+    rounds (at least 9): MB/s as run, and MB/s of the time beyond the start-up (what each
+    further megabyte costs: the median over the rounds of each file's time less the
+    start-up's in the same round)."""
     files = []
     for size in sizes_mb:
         polygons = max(100, round(size / _MAYA_MB_PER_POLYGON))
@@ -183,7 +185,7 @@ def bench_linear(out: Path, rounds: int, sizes_mb: Sequence[float] = LINEAR_MB) 
     small = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
     no_cache = _no_cache()
     walls: dict[Path, list[float]] = {path: [] for path in [small, *files]}
-    for _ in range(rounds):
+    for _ in range(max(9, rounds * 3)):  # the 1 MB file's time beyond the start-up is a few ms
         for path in walls:
             walls[path].append(run_once(rtglint_argv("check", "--format", "json", *no_cache, str(path))).wall)
     start_up = statistics.median(walls[small])
@@ -193,7 +195,10 @@ def bench_linear(out: Path, rounds: int, sizes_mb: Sequence[float] = LINEAR_MB) 
         size_mb = path.stat().st_size / 1e6
         wall = median_range(walls[path])
         gross.append(size_mb / wall[0])
-        net.append(size_mb / max(wall[0] - start_up, 1e-6))
+        # each round's time less the start-up run just before it: the machine's drift
+        # from one round to the next cancels out
+        beyond = statistics.median(a - b for a, b in zip(walls[path], walls[small], strict=True))
+        net.append(size_mb / max(beyond, 1e-6))
         rows.append(f"| {path.name} | {size_mb:.1f} | {wall[0]:.3f} ({wall[1]:.3f}–{wall[2]:.3f}) | "
                     f"{gross[-1]:.1f} | {net[-1]:.1f} |")
         print(rows[-1], flush=True)
