@@ -821,3 +821,23 @@ def test_scattered_reads_of_a_map_release_the_folios_around_them(
     line = hollowed.file_line_at(offset)
     assert line == text.count("\n", 0, offset) + 1
     assert covered(offset, offset)
+
+
+def test_a_group_no_polygon_writes_stays_one_value_when_chunks_are_merged(
+        tmp_path: Path, small_thresholds: None) -> None:
+    from rtglint.dialect import Dialect
+    from rtglint.parse.document import parse_document
+
+    path = tmp_path / "pa.rtg"
+    path.write_text(generate.pa20(3000))  # v groups only, in many chunks
+    with open(path, "rb") as handle:
+        data = reading.load(handle, path.stat().st_size)
+    source = reading.decode(data, str(path)).source
+    assert source is not None and source.hollows
+    polygons = parse_document(source, Dialect.RTG20, None).objects[0].polygon.rows
+    assert len(polygons) == 3000
+    for letter in "nt":
+        group = polygons.group(letter)
+        assert group.start.shape == (3001,) and group.start.strides == (0,)  # no memory per polygon
+        assert not group.lengths().any() and not group.present.any()
+    assert polygons.v.start.strides != (0,) and int(polygons.v.start[-1]) == polygons.v.index.shape[0]

@@ -241,7 +241,8 @@ class _PolygonMerge:
         groups: dict[str, IndexGroup] = {}
         for letter, (index, start, present) in self.groups.items():
             end = self.entries[letter]
-            start.add(np.array([end], dtype=np.int32 if end <= INT32_MAX else np.int64))
+            # (as a broadcast: the offsets of a group no polygon writes stay one value)
+            start.add(np.broadcast_to(np.array(end, dtype=np.int32 if end <= INT32_MAX else np.int64), (1,)))
             groups[letter] = IndexGroup(index=_shared(_indices(index.result()), groups, "index"),
                                         start=_shared(start.result(), groups, "start"),
                                         present=present.result())
