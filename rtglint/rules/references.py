@@ -35,8 +35,14 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
             continue
         lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
         index = group.index
-        limit = batch.per_entry(group, [found.count if found is not None else -1 for found in lists])
-        bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
+        counts = [found.count if found is not None else -1 for found in lists]
+        if len(counts) == 1:  # one object: one comparison, negative indices read as unsigned
+            if counts[0] < 0:
+                continue
+            bad = np.flatnonzero(index.view(f"u{index.dtype.itemsize}") >= counts[0])
+        else:
+            limit = batch.per_entry(group, counts)
+            bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
         owners = np.searchsorted(group.start, bad, side="right") - 1  # the polygon of each
         keep = polygons.valid[owners]
         bad, owners = bad[keep], owners[keep]
