@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
 
 from rtglint.dialect import Dialect
 from rtglint.model.batches import polygon_batches
 from rtglint.model.document import Count, Document, ObjectSection, PolygonSection, RowList
 from rtglint.model.finding import Finding, Related, pointer
-from rtglint.model.rows import NO_NUM_VERTS
+from rtglint.model.rows import NO_NUM_VERTS, IndexGroup
 from rtglint.registry import RuleContext, Severity, rule
+
+if TYPE_CHECKING:
+    import numpy as np
 
 _BOTH = (Dialect.RTG18, Dialect.RTG20)
 
@@ -243,6 +247,14 @@ def top_level_count_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Findin
         yield from _declared_count(hierarchy.top_level_count, actual, hierarchy.pointer)
 
 
+def _wrong_lengths(group: IndexGroup, vertices: np.ndarray) -> np.ndarray:
+    """Per polygon: the group is written and its length is not ``vertices``. A group no
+    polygon writes costs no array of lengths: its answer is one broadcast False."""
+    if not group.present.any():
+        return group.present  # (all False, one per polygon)
+    return group.present & (group.lengths() != vertices)
+
+
 @rule(
     "RTG208", "polygon-arity-mismatch", Severity.ERROR,
     "the polygon's {mismatch} but its v list has {vertices} indices",
@@ -266,20 +278,19 @@ def polygon_arity_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
     for batch in polygon_batches(doc):
         rows = batch.rows
         vertices = rows.v.lengths()
-        normals = rows.n.lengths()
-        texcoords = rows.t.lengths()
         wrong_count = (rows.num_verts != NO_NUM_VERTS) & (rows.num_verts != vertices)
-        wrong_normals = rows.n.present & (normals != vertices)
-        wrong_texcoords = rows.t.present & (texcoords != vertices)
+        wrong_normals = _wrong_lengths(rows.n, vertices)
+        wrong_texcoords = _wrong_lengths(rows.t, vertices)
+        normals, texcoords = rows.n.lengths, rows.t.lengths
         bad = (rows.valid & (wrong_count | wrong_normals | wrong_texcoords)).nonzero()[0]
         for obj, row, r in batch.locate(bad):
             parts = []
             if wrong_count[r]:
                 parts.append(f"num_verts is {int(rows.num_verts[r])}")
             if wrong_normals[r]:
-                parts.append(f"n list has {int(normals[r])} indices")
+                parts.append(f"n list has {int(normals()[r])} indices")
             if wrong_texcoords[r]:
-                parts.append(f"t list has {int(texcoords[r])} indices")
+                parts.append(f"t list has {int(texcoords()[r])} indices")
             yield Finding(doc.source.line_span(int(rows.lines[r])),
                           {"mismatch": " and ".join(parts), "vertices": int(vertices[r])},
                           pointer=pointer("objects", obj.index, "polygons", row))

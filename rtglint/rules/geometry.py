@@ -70,7 +70,7 @@ def _number(value: float) -> str:
 
 
 _CHUNK = 1 << 20  # rows or index entries at a time: bounded temporaries on a big list
-_SORT_CHUNK = 1 << 18  # index entries at a time where each costs several int64 temporaries
+_SORT_CHUNK = 1 << 17  # index entries at a time where each costs several int64 temporaries
 
 
 def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +81,7 @@ def _repeated_vertices(polygons: PolygonList) -> tuple[np.ndarray, np.ndarray]:
     group = polygons.v
     lengths = group.lengths()
     count = len(polygons)
-    repeats = np.zeros(count, dtype=np.int64)
+    repeats = np.zeros(count, dtype=np.int32)
     start = group.start
     first = 0
     while first < count:
@@ -421,20 +421,23 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     for polygon_batch in polygon_batches(doc):
         polygons = polygon_batch.rows
         objects = polygon_batch.objects
-        broken = np.bincount(polygon_batch.per_row(range(len(objects))), weights=~polygons.valid,
-                             minlength=len(objects))
-        for k in np.flatnonzero(broken).tolist():
-            checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
         located = [where.get(obj.index, (-1, 0, 0)) for obj in objects]
         group = polygons.v
         index = group.index
-        if len(objects) == 1:  # a big object: its first row is one number, not an array to add
+        if len(objects) == 1:  # a big object: no array per polygon or per index beyond a chunk
+            if not polygons.valid.all():
+                checked.discard(objects[0].index)  # a polygon row did not parse: it may have used them
             b, first_row, size = located[0]
             if b >= 0:
                 for a in range(0, index.shape[0], _CHUNK):  # bounded temporaries
                     part = index[a : a + _CHUNK]
-                    used[b][first_row + part[(part >= 0) & (part < size)]] = True
+                    # (read as unsigned, a negative index is above any row count)
+                    used[b][first_row + part[part.view(f"u{part.dtype.itemsize}") < size]] = True
             continue
+        broken = np.bincount(polygon_batch.per_row(range(len(objects))), weights=~polygons.valid,
+                             minlength=len(objects))
+        for k in np.flatnonzero(broken).tolist():
+            checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
         owner_batch = polygon_batch.per_entry(group, [b for b, _, _ in located])
         first = polygon_batch.per_entry(group, [f for _, f, _ in located])
         size = polygon_batch.per_entry(group, [n for _, _, n in located])
