@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rtglint import engine, reading
+from rtglint import engine, forking, reading
 from rtglint.engine import LintOptions, lint_path
 from rtglint.parse import rows
 
@@ -21,6 +21,21 @@ import generate  # noqa: E402
 def _findings(path: Path) -> list[tuple[object, ...]]:
     result = lint_path(str(path), LintOptions())
     return [(d.code, d.span, d.message) for d in result.diagnostics]
+
+
+def _calls(monkeypatch: pytest.MonkeyPatch, owner: object, name: str) -> list[tuple[tuple[object, ...], object]]:
+    """Every call of ``owner.name`` from now on (in this process): its arguments and what it
+    returned. The calls themselves go through unchanged."""
+    calls: list[tuple[tuple[object, ...], object]] = []
+    real = getattr(owner, name)
+
+    def recorded(*args: object, **kwargs: object) -> object:
+        result = real(*args, **kwargs)
+        calls.append((args, result))
+        return result
+
+    monkeypatch.setattr(owner, name, recorded)
+    return calls
 
 
 @pytest.fixture
@@ -161,14 +176,7 @@ def test_the_reading_pass_in_two_processes_reads_what_one_reads(
     monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
     from rtglint import forking
 
-    forks: list[int] = []
-    real = forking.Forked
-
-    def counted(work):  # type: ignore[no-untyped-def]
-        forks.append(1)
-        return real(work)
-
-    monkeypatch.setattr(forking, "Forked", counted)
+    forks = _calls(monkeypatch, forking, "Forked")
     assert _read(path) == one
     assert forks, "the two-process pass was not taken"
 
@@ -330,14 +338,7 @@ def test_two_processes_give_the_findings_of_one(tmp_path: Path, monkeypatch: pyt
                                                 small_thresholds: None, name: str) -> None:
     from rtglint.parse import split
 
-    calls: list[int] = []
-    real = split.results
-
-    def counted(*args: object, **kwargs: object):  # type: ignore[no-untyped-def]
-        calls.append(1)
-        return real(*args, **kwargs)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(split, "results", counted)
+    calls = _calls(monkeypatch, split, "results")
     text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
     path = tmp_path / "big.rtg"
     path.write_bytes(text.encode("latin-1"))
@@ -516,19 +517,9 @@ def _many_objects(name: str) -> str:
     return "\n".join(lines)
 
 
-def _count_shares(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """The item counts of every ``forking.share`` from now on (in this process)."""
-    from rtglint import forking
-
-    shares: list[int] = []
-    real = forking.share
-
-    def counted(count, there, *arena):  # type: ignore[no-untyped-def]
-        shares.append(count)
-        return real(count, there, *arena)
-
-    monkeypatch.setattr(forking, "share", counted)
-    return shares
+def _counts(shares: list[tuple[tuple[object, ...], object]]) -> list[int]:
+    """The item count of each recorded ``forking.share``."""
+    return [int(args[0]) for args, _ in shares]  # type: ignore[call-overload]
 
 
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_rows"])
@@ -542,9 +533,9 @@ def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
     one = _findings(path)
     assert (name == "clean") == (not one)
     monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
-    shares = _count_shares(monkeypatch)
+    shares = _calls(monkeypatch, forking, "share")
     assert _findings(path) == one
-    assert shares and max(shares) >= 12, "the lists were not shared"
+    assert shares and max(_counts(shares)) >= 12, "the lists were not shared"
 
 
 def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
@@ -581,9 +572,9 @@ def test_rules_shared_with_a_child_give_the_findings_of_one(tmp_path: Path, monk
     monkeypatch.setattr(engine, "SHARE_RULES_AT", 1 << 60)
     one = _findings(path)
     monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
-    shares = _count_shares(monkeypatch)
+    shares = _calls(monkeypatch, forking, "share")
     assert _findings(path) == one
-    assert shares and shares[-1] > 20, "the rules were not shared"
+    assert shares and _counts(shares)[-1] > 20, "the rules were not shared"
 
 
 def test_a_rule_that_fails_in_the_child_is_run_and_reported_here(tmp_path: Path,
@@ -756,17 +747,11 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
     monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
     one = _tables(path)
     monkeypatch.setattr(split, "SPLIT_AT", 4096)
-    placed: list[bool] = []
-    real = rows._placed_in_two
-
-    def recorded(*args):  # type: ignore[no-untyped-def]
-        table = real(*args)
-        owner = None if table is None else _owner(table.values)
-        placed.append(isinstance(owner, mmap.mmap) or isinstance(getattr(owner, "obj", None), mmap.mmap))
-        return table
-
-    monkeypatch.setattr(rows, "_placed_in_two", recorded)
+    calls = _calls(monkeypatch, rows, "_placed_in_two")
     two = _tables(path)
+    owners = [None if table is None else _owner(table.values) for _, table in calls]  # type: ignore[attr-defined]
+    placed = [isinstance(owner, mmap.mmap) or isinstance(getattr(owner, "obj", None), mmap.mmap)
+              for owner in owners]
     assert [k for k, _ in one] == [k for k, _ in two]
     assert one[0] == two[0]  # the same issues
     for (kind, a), (_, b) in zip(one[1:], two[1:], strict=True):
@@ -795,28 +780,21 @@ def test_scattered_reads_of_a_map_release_the_folios_around_them(
     path.write_bytes(text.encode())
     monkeypatch.setattr(reading, "MAP_AT", 1)
     monkeypatch.setattr(reading, "HOLLOW_AT", 4096)
-    released: list[tuple[int, int]] = []
-    real = source_module.release
-
-    def recorded(data: object, start: int, end: int) -> None:
-        released.append((start, end))
-        real(data, start, end)  # type: ignore[arg-type]
-
-    monkeypatch.setattr(source_module, "release", recorded)
+    releases = _calls(monkeypatch, source_module, "release")
     with open(path, "rb") as handle:
         data = reading.load(handle, path.stat().st_size)
     hollowed = reading.decode(data, str(path)).source
     assert hollowed is not None and len(hollowed.hollows) > 30
 
     def covered(start: int, end: int) -> bool:  # by a release of its own, not of the whole file
-        return any(a <= max(0, start - (1 << 21)) and min(len(text), end + (1 << 21)) <= b
-                   for a, b in released if (a, b) != (0, len(text)))
+        return any(a <= max(0, start - (1 << 21)) and min(len(text), end + (1 << 21)) <= b  # type: ignore[operator]
+                   for (_, a, b), _ in releases if (a, b) != (0, len(text)))
 
     at = 0
     for hollow in hollowed.hollows:  # the text kept between two hollows, read from the map
         assert covered(at, hollow.file_start), (at, hollow.file_start)
         at = hollow.file_end
-    released.clear()
+    releases.clear()
     offset = text.index("POLYGON", len(text) // 2)
     line = hollowed.file_line_at(offset)
     assert line == text.count("\n", 0, offset) + 1
