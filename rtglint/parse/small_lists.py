@@ -27,7 +27,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.document import RowCut
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.polygons import _decode_polygon_block, decode_polygons
-from rtglint.parse.rows import _VALUE_DTYPE, SMALL, RowCheck, RowPiece, _decode_block, decode_rows
+from rtglint.parse.rows import _VALUE_DTYPE, RowCheck, RowPiece, _decode_block, _small, decode_rows
 
 Table = RowTable | PolygonList
 _FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
@@ -81,7 +81,7 @@ class SmallLists:
     def rows(self, name: str, piece: RowPiece, width: int, max_width: int, counters_on: bool,
              check: RowCheck, owner: int) -> Pending:
         """A ``name`` list (vertex, color, normal, texcoord) of object ``owner``."""
-        dtype = np.float64 if piece.stop - piece.start < SMALL else _VALUE_DTYPE.get(check.list_tag, np.float64)
+        dtype = np.float64 if _small(piece) else _VALUE_DTYPE.get(check.list_tag, np.float64)
         return self._add((name, width, max_width, counters_on, dtype), piece, check, owner)
 
     def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck, owner: int) -> Pending:

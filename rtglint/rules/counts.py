@@ -281,16 +281,15 @@ def polygon_arity_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
         wrong_count = (rows.num_verts != NO_NUM_VERTS) & (rows.num_verts != vertices)
         wrong_normals = _wrong_lengths(rows.n, vertices)
         wrong_texcoords = _wrong_lengths(rows.t, vertices)
-        normals, texcoords = rows.n.lengths, rows.t.lengths
         bad = (rows.valid & (wrong_count | wrong_normals | wrong_texcoords)).nonzero()[0]
         for obj, row, r in batch.locate(bad):
             parts = []
             if wrong_count[r]:
                 parts.append(f"num_verts is {int(rows.num_verts[r])}")
             if wrong_normals[r]:
-                parts.append(f"n list has {int(normals()[r])} indices")
+                parts.append(f"n list has {rows.n.of(r).shape[0]} indices")
             if wrong_texcoords[r]:
-                parts.append(f"t list has {int(texcoords()[r])} indices")
+                parts.append(f"t list has {rows.t.of(r).shape[0]} indices")
             yield Finding(doc.source.line_span(int(rows.lines[r])),
                           {"mismatch": " and ".join(parts), "vertices": int(vertices[r])},
                           pointer=pointer("objects", obj.index, "polygons", row))
