@@ -56,6 +56,13 @@ class RowTable:
                         lines=self.lines[start:stop], valid=self.valid[start:stop])
 
 
+def unsigned(index: np.ndarray) -> np.ndarray:
+    """``index`` (signed integers) read as unsigned ones of the same size, without a copy:
+    a negative index is then above any row count, so ``unsigned(index) < rows`` is the one
+    comparison that says ``0 <= index < rows``."""
+    return index.view(f"u{index.dtype.itemsize}")
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class IndexGroup:
     """One of a polygon's index groups (``v``, ``n`` or ``t``) for every polygon, in CSR form:

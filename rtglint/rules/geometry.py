@@ -17,7 +17,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.batches import Batch, polygon_batches, row_batches
 from rtglint.model.document import Document, ObjectSection, Real, TransformLine
 from rtglint.model.finding import Finding, Related, pointer
-from rtglint.model.rows import PolygonList, RowTable
+from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.registry import RuleContext, Severity, rule
 from rtglint.source import Span
 
@@ -431,8 +431,7 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             if b >= 0:
                 for a in range(0, index.shape[0], _CHUNK):  # bounded temporaries
                     part = index[a : a + _CHUNK]
-                    # (read as unsigned, a negative index is above any row count)
-                    used[b][first_row + part[part.view(f"u{part.dtype.itemsize}") < size]] = True
+                    used[b][first_row + part[unsigned(part) < size]] = True
             continue
         broken = np.bincount(polygon_batch.per_row(range(len(objects))), weights=~polygons.valid,
                              minlength=len(objects))

@@ -17,7 +17,7 @@ from rtglint.model.document import (
     Word,
 )
 from rtglint.model.finding import Finding, Related, pointer
-from rtglint.model.rows import PolygonList, RowTable
+from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.registry import RuleContext, Severity, rule
 
 _BOTH = (Dialect.RTG18, Dialect.RTG20)
@@ -36,10 +36,10 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
         lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
         index = group.index
         counts = [found.count if found is not None else -1 for found in lists]
-        if len(counts) == 1:  # one object: one comparison, negative indices read as unsigned
+        if len(counts) == 1:  # one object: one comparison
             if counts[0] < 0:
                 continue
-            bad = np.flatnonzero(index.view(f"u{index.dtype.itemsize}") >= counts[0])
+            bad = np.flatnonzero(unsigned(index) >= counts[0])
         else:
             limit = batch.per_entry(group, counts)
             bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
