@@ -7,13 +7,18 @@ section carries its structural ``pointer`` (``/objects/2``). Numeric rows live i
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.finding import Issue
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.source import SourceText, Span
+
+_TOKEN = re.compile(r"[^ \t\r\n]+")  # as SourceText.token_span reads tokens
 
 
 @dataclass(frozen=True, slots=True)
@@ -317,22 +322,57 @@ class AnimationList:
 
 
 @dataclass(frozen=True, slots=True)
-class ChannelValue:
-    channel: Word
-    value: Real | None
+class Stream:
+    """The lines of an AnimRTG stream (``0001.0: X_Rotate 1.58 Y_Rotate 0.928``), column by
+    column: for line ``k`` its line in the file (``lines[k]``) and its frame (``frames[k]``),
+    and its channel/value pairs at ``start[k]:start[k + 1]`` of ``channels`` (codes into
+    ``names``, in the order they first appear) and ``values``. A stream of many frames is
+    a few arrays, not records per line; the text and span of a token are read back from
+    the source (:meth:`frame`, :meth:`channel`, :meth:`value`) for the few a finding names.
+    """
+
+    lines: np.ndarray  # int64
+    frames: np.ndarray  # float64
+    start: np.ndarray  # int64, one more than the lines
+    channels: np.ndarray  # int32
+    values: np.ndarray  # float64
+    names: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return int(self.lines.shape[0])
+
+    @staticmethod
+    def pointer(k: int) -> str:
+        return f"/stream/{k}"  # pointer("stream", k), inline
+
+    def line_channels(self, k: int) -> list[str]:
+        """The channel names of line ``k``, in its order."""
+        names = self.names
+        return [names[code] for code in self.channels[self.start[k] : self.start[k + 1]].tolist()]
+
+    def spans(self, k: int, source: SourceText) -> list[Span]:
+        """The span of every token of line ``k``: its frame, then each channel and value."""
+        line = int(self.lines[k])
+        return [Span(line, m.start() + 1, line, m.end() + 1) for m in _TOKEN.finditer(source.line_text(line))]
+
+    def frame(self, k: int, source: SourceText) -> Real:
+        """The frame stamp of line ``k`` (``0001.0:``)."""
+        text, span = _token(source, int(self.lines[k]), 0)
+        return Real(text, float(self.frames[k]), span)
+
+    def channel(self, k: int, j: int, source: SourceText) -> Word:
+        """The ``j``-th channel name of line ``k``."""
+        return Word(*_token(source, int(self.lines[k]), 1 + 2 * j))
+
+    def value(self, k: int, j: int, source: SourceText) -> Real:
+        """The ``j``-th value of line ``k``."""
+        text, span = _token(source, int(self.lines[k]), 2 + 2 * j)
+        return Real(text, float(self.values[int(self.start[k]) + j]), span)
 
 
-@dataclass(frozen=True, slots=True)
-class StreamLine:
-    """``0001.0: X_Rotate 1.58 Y_Rotate 0.928`` (AnimRTG)."""
-
-    frame: Real
-    channels: tuple[ChannelValue, ...]
-    pointer: str
-
-    @property
-    def span(self) -> Span:
-        return self.frame.span
+def _token(source: SourceText, line: int, index: int) -> tuple[str, Span]:
+    span = source.token_span(line, index)
+    return source.line_text(line)[span.column - 1 : span.end_column - 1], span
 
 
 # --- the document ---------------------------------------------------------------------------
@@ -350,7 +390,7 @@ class Document:
     objects: tuple[ObjectSection, ...] = ()
     texture_tables: tuple[TextureTable, ...] = ()
     animation_lists: tuple[AnimationList, ...] = ()
-    stream: tuple[StreamLine, ...] = ()
+    stream: Stream | None = None  # AnimRTG
     issues: tuple[Issue, ...] = ()  # found while reading and parsing (RTG0xx, RTG1xx)
     flag_map: dict[str, FlagLine] = field(default_factory=dict)
     # what rules derive from the document once for all of them (rtglint.model.batches)

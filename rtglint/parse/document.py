@@ -14,7 +14,6 @@ from lark import Token, Tree
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.document import (
     AnimationList,
-    ChannelValue,
     Count,
     CounterLine,
     Document,
@@ -34,7 +33,6 @@ from rtglint.model.document import (
     RowCut,
     RowList,
     SelectionLine,
-    StreamLine,
     TextureEntry,
     TexturePath,
     TextureTable,
@@ -51,6 +49,7 @@ from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece
 from rtglint.parse.shared_lists import Deferred, SharedLists, size_of
 from rtglint.parse.small_lists import Pending, SmallLists, gatherable
+from rtglint.parse.stream import StreamColumns
 from rtglint.source import SourceText, Span
 
 T = TypeVar("T")
@@ -132,7 +131,7 @@ class _Builder:
         self.checks: dict[tuple[str, str], RowCheck] = {}
         self.texture_tables: list[TextureTable] = []
         self.animation_lists: list[AnimationList] = []
-        self.stream: list[StreamLine] = []
+        self.stream = StreamColumns() if dialect is Dialect.ANIMRTG else None
         self.flag_map: dict[str, FlagLine] = {}
 
     # -- tokens ---------------------------------------------------------------------------
@@ -240,7 +239,7 @@ class _Builder:
             objects=objects,
             texture_tables=tuple(self.texture_tables),
             animation_lists=tuple(self.animation_lists),
-            stream=tuple(self.stream),
+            stream=self.stream.build() if self.stream is not None else None,
             issues=tuple(self.issues),
             flag_map=self.flag_map,
         )
@@ -545,20 +544,11 @@ class _Builder:
         """The lines of a stream: ``0001.0: X_Rotate 1.58 Y_Rotate 0.928``."""
         check = RowCheck("STREAM", row_pattern(self.dialect, "STREAM_LINE"), self.dialect,
                          self.source, self.issues.append)
+        assert self.stream is not None
+        add = self.stream.add
         for piece in self.pieces(tree):
             if piece.bad:
                 continue
             for line, tokens in check.rows(piece):
                 if tokens is not None:
-                    self.stream.append(self.stream_line(line, tokens))
-
-    def stream_line(self, line: int, tokens: list[str]) -> StreamLine:
-        text = self.source.line_text(line)
-        spans = [Span(line, m.start() + 1, line, m.end() + 1) for m in _NUMBER.finditer(text)]
-        stamp = tokens[0]
-        frame = Real(stamp, float(stamp[:-1]), spans[0])
-        channels = tuple(
-            ChannelValue(Word(tokens[k], spans[k]), Real(tokens[k + 1], float(tokens[k + 1]), spans[k + 1]))
-            for k in range(1, len(tokens) - 1, 2)
-        )
-        return StreamLine(frame, channels, f"/stream/{len(self.stream)}")  # pointer("stream", k), inline
+                    add(line, tokens)

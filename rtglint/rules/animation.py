@@ -9,16 +9,16 @@ checks the streams of one export against each other.
 
 from __future__ import annotations
 
-import math
 import os
 from collections import Counter
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from rtglint.dialect import Dialect
-from rtglint.model.document import Document, Real, StreamLine
+from rtglint.model.document import Document, Real, Stream
 from rtglint.model.finding import Finding, Related, pointer
 from rtglint.registry import RuleContext, Severity, engine_code, rule
 from rtglint.source import Span
@@ -30,14 +30,28 @@ _BY_LOWER = {name.lower(): name for name in CHANNELS}
 STEP_TOLERANCE = 1e-6
 
 
-def _frames(doc: Document) -> Iterator[tuple[str, list[Real], list[str]]]:
-    """Each frame sequence of the document with its label and the frames' pointers: the
-    FRAME numbers of every ANIMATION_LIST (rtg20) and the frame stamps of the stream."""
+class _Frames(NamedTuple):
+    """One frame sequence: its label, its values and, for a finding, each frame's number
+    as written (``real``) and its pointer."""
+
+    label: str
+    values: np.ndarray  # float64
+    real: Callable[[int], Real]
+    pointer: Callable[[int], str]
+
+
+def _frames(doc: Document) -> Iterator[_Frames]:
+    """Each frame sequence of the document: the FRAME numbers of every ANIMATION_LIST
+    (rtg20) and the frame stamps of the stream."""
     for animation in doc.animation_lists:
         frames = [frame for frame in animation.frames if frame.number is not None]
-        yield "FRAME", [f.number for f in frames if f.number is not None], [f.pointer for f in frames]
-    if doc.stream:
-        yield "frame", [line.frame for line in doc.stream], [line.pointer for line in doc.stream]
+        numbers = [frame.number for frame in frames if frame.number is not None]
+        pointers = [frame.pointer for frame in frames]
+        yield _Frames("FRAME", np.array([number.value for number in numbers], dtype=np.float64),
+                      numbers.__getitem__, pointers.__getitem__)
+    stream = doc.stream
+    if stream:
+        yield _Frames("frame", stream.frames, lambda k: stream.frame(k, doc.source), Stream.pointer)
 
 
 def _frame_text(real: Real) -> str:
@@ -48,8 +62,13 @@ def _g(value: float) -> str:
     return f"{value:g}"
 
 
-def _line_span(line: StreamLine, doc: Document) -> Span:
-    return doc.source.line_span(line.frame.span.line)
+def _line_span(stream: Stream, k: int, doc: Document) -> Span:
+    return doc.source.line_span(int(stream.lines[k]))
+
+
+def _rows(stream: Stream) -> np.ndarray:
+    """The line (0-based, in the stream) of each channel/value pair."""
+    return np.repeat(np.arange(len(stream), dtype=np.int64), np.diff(stream.start))
 
 
 # --- RTG701 -------------------------------------------------------------------------------------
@@ -69,17 +88,17 @@ def frame_order(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     play them in file order show the wrong pose. Each frame is compared with the one
     before it, so one misplaced frame gives one finding. Sort the frames or export again.
     """
-    for label, frames, pointers in _frames(doc):
-        for k in range(1, len(frames)):
-            previous, current = frames[k - 1], frames[k]
-            if not (math.isfinite(previous.value) and math.isfinite(current.value)):
-                continue  # RTG604
-            if current.value <= previous.value:
-                yield Finding(current.span,
-                              {"label": label, "frame": _frame_text(current),
-                               "previous": _frame_text(previous)},
-                              pointer=pointers[k],
-                              related=(Related(previous.span, f"{label} {_frame_text(previous)}"),))
+    for frames in _frames(doc):
+        values, label = frames.values, frames.label
+        earlier, later = values[:-1], values[1:]
+        back = np.isfinite(earlier) & np.isfinite(later) & (later <= earlier)  # (non-finite: RTG604)
+        for k in (np.flatnonzero(back) + 1).tolist():
+            previous, current = frames.real(k - 1), frames.real(k)
+            yield Finding(current.span,
+                          {"label": label, "frame": _frame_text(current),
+                           "previous": _frame_text(previous)},
+                          pointer=frames.pointer(k),
+                          related=(Related(previous.span, f"{label} {_frame_text(previous)}"),))
 
 
 # --- RTG702 -------------------------------------------------------------------------------------
@@ -99,20 +118,28 @@ def channel_set_changed(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     streams pasted together, and a column reader assigns its values to the wrong channels.
     The order of the channels on a line is not compared, only which ones appear.
     """
-    if not doc.stream:
+    stream = doc.stream
+    if not stream:
         return
-    first_line = doc.stream[0]
-    first = {c.channel.text for c in first_line.channels}
-    first_text = " ".join(dict.fromkeys(c.channel.text for c in first_line.channels))
-    for line in doc.stream[1:]:
-        names = {c.channel.text for c in line.channels}
-        if names != first:
-            yield Finding(_line_span(line, doc),
-                          {"frame": _frame_text(line.frame),
-                           "channels": " ".join(dict.fromkeys(c.channel.text for c in line.channels)),
-                           "first": first_text},
-                          pointer=line.pointer,
-                          related=(Related(_line_span(first_line, doc), "the stream's first line"),))
+    codes, start, lines = stream.channels, stream.start, len(stream)
+    width = int(start[1])
+    if (np.diff(start) == width).all() and (codes.reshape(lines, width) == codes[:width]).all():
+        return  # every line names the first line's channels in its order: what rtgAnim writes
+    first = np.unique(codes[:width])
+    pairs = np.unique(_rows(stream) * len(stream.names) + codes)  # each channel once per line
+    row, code = np.divmod(pairs, len(stream.names))
+    inside = np.isin(code, first)
+    changed = ((np.bincount(row[~inside], minlength=lines) > 0)
+               | (np.bincount(row[inside], minlength=lines) != first.size))
+    first_text = " ".join(dict.fromkeys(stream.line_channels(0)))
+    for k in np.flatnonzero(changed[1:]).tolist():
+        k += 1
+        yield Finding(_line_span(stream, k, doc),
+                      {"frame": _frame_text(stream.frame(k, doc.source)),
+                       "channels": " ".join(dict.fromkeys(stream.line_channels(k))),
+                       "first": first_text},
+                      pointer=stream.pointer(k),
+                      related=(Related(_line_span(stream, 0, doc), "the stream's first line"),))
 
 
 # --- RTG703 -------------------------------------------------------------------------------------
@@ -133,20 +160,25 @@ def unknown_channel(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     its first occurrence, with the number of lines that use it. The manual does not name
     the fields of per-vertex streams; if yours use other names, disable this rule for them.
     """
-    first_seen: dict[str, tuple[Span, str]] = {}
-    lines_using: Counter[str] = Counter()
-    for line in doc.stream:
-        for name in dict.fromkeys(c.channel.text for c in line.channels):
-            if name in CHANNELS:
-                continue
-            lines_using[name] += 1
-        for channel in line.channels:
-            if channel.channel.text not in CHANNELS:
-                first_seen.setdefault(channel.channel.text, (channel.channel.span, line.pointer))
-    for name, (span, where) in first_seen.items():
+    stream = doc.stream
+    if not stream:
+        return
+    unknown = [code for code, name in enumerate(stream.names) if name not in CHANNELS]
+    if not unknown:
+        return
+    at = np.flatnonzero(np.isin(stream.channels, unknown))
+    codes, rows = stream.channels[at], _rows(stream)[at]
+    # codes are given in the order the names first appear: sorted, they are in that order
+    found, first = np.unique(codes, return_index=True)
+    pairs = np.unique(rows * len(stream.names) + codes)  # each name once per line
+    lines_using = np.bincount(pairs % len(stream.names), minlength=len(stream.names))
+    for code, position in zip(found.tolist(), at[first].tolist(), strict=True):
+        name = stream.names[code]
+        k = int(rows[np.searchsorted(at, position)])
+        word = stream.channel(k, position - int(stream.start[k]), doc.source)
         near = _BY_LOWER.get(name.lower())
-        yield Finding(span, {"channel": name, "suggestion": f" (did you mean {near}?)" if near else "",
-                             "count": lines_using[name]}, pointer=where)
+        yield Finding(word.span, {"channel": name, "suggestion": f" (did you mean {near}?)" if near else "",
+                                  "count": int(lines_using[code])}, pointer=stream.pointer(k))
 
 
 # --- RTG704 -------------------------------------------------------------------------------------
@@ -167,10 +199,10 @@ def irregular_frame_step(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     at the first frame whose step differs from the first step; sequences whose frames do
     not increase are RTG701's and are not measured.
     """
-    for label, frames, pointers in _frames(doc):
-        if len(frames) < 3:
+    for frames in _frames(doc):
+        values, label = frames.values, frames.label
+        if values.size < 3:
             continue
-        values = np.array([f.value for f in frames], dtype=np.float64)
         if not np.isfinite(values).all():
             continue
         steps = np.diff(values)
@@ -180,12 +212,13 @@ def irregular_frame_step(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
         off = np.flatnonzero(np.abs(steps - first) > STEP_TOLERANCE * max(1.0, abs(first)))
         if not off.size:
             continue
-        k = int(off[0]) + 1  # frames[k] is the first irregular frame
-        yield Finding(frames[k].span,
-                      {"label": label, "frame": _frame_text(frames[k]), "step": _g(float(steps[k - 1])),
-                       "previous": _frame_text(frames[k - 1]), "first_step": _g(first)},
-                      pointer=pointers[k],
-                      related=(Related(frames[1].span, f"the first step ends here ({_g(first)})"),))
+        k = int(off[0]) + 1  # frame k is the first irregular frame
+        irregular = frames.real(k)
+        yield Finding(irregular.span,
+                      {"label": label, "frame": _frame_text(irregular), "step": _g(float(steps[k - 1])),
+                       "previous": _frame_text(frames.real(k - 1)), "first_step": _g(first)},
+                      pointer=frames.pointer(k),
+                      related=(Related(frames.real(1).span, f"the first step ends here ({_g(first)})"),))
 
 
 # --- RTG705 -------------------------------------------------------------------------------------
@@ -246,21 +279,28 @@ def duplicate_channel(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     different animations. One finding per repeated channel and line, at its second
     occurrence, with how often it appears; the first occurrence is given as related.
     """
-    for line in doc.stream:
+    stream = doc.stream
+    if not stream:
+        return
+    keys = _rows(stream) * len(stream.names) + stream.channels
+    ordered = np.sort(keys)
+    repeated = ordered[1:][ordered[1:] == ordered[:-1]]  # a key of a line and a channel met again
+    for k in np.unique(repeated // len(stream.names)).tolist():
+        spans = stream.spans(k, doc.source)
         first: dict[str, Span] = {}
         second: dict[str, Span] = {}
         times: Counter[str] = Counter()
-        for channel in line.channels:
-            name = channel.channel.text
+        for j, name in enumerate(stream.line_channels(k)):
             times[name] += 1
             if name not in first:
-                first[name] = channel.channel.span
+                first[name] = spans[1 + 2 * j]
             elif name not in second:
-                second[name] = channel.channel.span
+                second[name] = spans[1 + 2 * j]
+        frame = _frame_text(stream.frame(k, doc.source))
         for name, span in second.items():
             count = "a second time" if times[name] == 2 else f"{times[name]:,} times"
-            yield Finding(span, {"channel": name, "frame": _frame_text(line.frame), "times": count},
-                          pointer=line.pointer, related=(Related(first[name], f"first {name}"),))
+            yield Finding(span, {"channel": name, "frame": frame, "times": count},
+                          pointer=stream.pointer(k), related=(Related(first[name], f"first {name}"),))
 
 
 # --- RTG707: stream sets ------------------------------------------------------------------------
@@ -310,11 +350,14 @@ class FrameRange:
 
 def stream_frame_range(doc: Document) -> FrameRange | None:
     """The frame range of an AnimRTG stream, or None when it has no finite frame."""
-    values = [line.frame.value for line in doc.stream if math.isfinite(line.frame.value)]
-    if not values:
+    if not doc.stream:
         return None
-    step = values[1] - values[0] if len(values) > 1 else 0.0
-    return FrameRange(values[0], values[-1], step, len(values))
+    frames = doc.stream.frames
+    values = frames[np.isfinite(frames)]
+    if not values.size:
+        return None
+    step = float(values[1] - values[0]) if values.size > 1 else 0.0
+    return FrameRange(float(values[0]), float(values[-1]), step, int(values.size))
 
 
 def stream_set_parts(path: str) -> tuple[str, list[str]] | None:

@@ -380,15 +380,22 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             for record in frame.records:
                 owner = f"FRAME {frame_label}" + (f" record {record.name.text}" if record.name else "")
                 yield from _non_finite_transforms(record.transforms, owner, record.pointer)
-    isfinite = math.isfinite  # a stream has a value per channel per frame: the message only for a finding
-    for line in doc.stream:
-        if not isfinite(line.frame.value):
-            yield from _non_finite_reals((line.frame,), "a frame stamp", line.pointer)
-        for channel in line.channels:
-            value = channel.value
-            if value is not None and not isfinite(value.value):
-                yield from _non_finite_reals((value,), f"{channel.channel.text} at frame {line.frame.text[:-1]}",
-                                             line.pointer)
+    stream = doc.stream
+    if stream:  # a value per channel per frame: texts and spans only for a finding
+        bad_frames = ~np.isfinite(stream.frames)
+        bad_values = np.flatnonzero(~np.isfinite(stream.values))
+        rows = np.searchsorted(stream.start, bad_values, side="right") - 1
+        lines = np.union1d(np.flatnonzero(bad_frames), rows)
+        firsts, ends = np.searchsorted(rows, lines, side="left"), np.searchsorted(rows, lines, side="right")
+        for k, first, end in zip(lines.tolist(), firsts.tolist(), ends.tolist(), strict=True):
+            frame = stream.frame(k, source)
+            if bad_frames[k]:
+                yield from _non_finite_reals((frame,), "a frame stamp", stream.pointer(k))
+            channels = stream.line_channels(k)
+            for position in bad_values[first:end].tolist():
+                j = position - int(stream.start[k])
+                yield from _non_finite_reals((stream.value(k, j, source),),
+                                             f"{channels[j]} at frame {frame.text[:-1]}", stream.pointer(k))
 
 
 # --- RTG605 -------------------------------------------------------------------------------------
