@@ -114,3 +114,22 @@ def test_a_value_float32_cannot_hold_among_gathered_lists():
     assert doc is not None
     dtypes = [obj.vertex.rows.values.dtype.name for obj in doc.objects if obj.vertex is not None]
     assert dtypes == ["float32"] * 20 + ["float64"] + ["float32"] * 20
+
+
+def test_the_lists_of_a_kind_are_joined_in_blocks_of_at_most_joined_characters(monkeypatch):
+    from rtglint.parse import small_lists
+
+    body = (b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\n"
+            b"POLYGON\n3 v 0 1 2 n 0 1 2\n")
+    bad = b"VERTEX\n0 0 0\n1 x 0\n0 1 0\nPOLYGON\n3 v 0 1 q\n"
+    data = _objects([body] * 40 + [bad] + [body] * 40)
+    whole = _build(data, None)
+    monkeypatch.setattr(small_lists, "JOINED", 100)  # a few lists a block
+    assert_same_document(data)
+    doc = _build(data, None)
+    assert doc is not None and whole is not None
+    same_document(_sorted_issues(doc), _sorted_issues(whole))
+    blocks = doc.derived["joined:vertex"]
+    assert len(blocks) > 10  # (with the default, one block holds them all)
+    assert len(whole.derived["joined:vertex"]) < 10
+    assert max(len(objects) for _table, objects, _starts in blocks) == 100 // len(b"0 0 0\n1 0 0\n0 1 0\n")

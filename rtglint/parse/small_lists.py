@@ -27,7 +27,15 @@ from rtglint.dialect import Dialect
 from rtglint.model.document import RowCut
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.polygons import _decode_polygon_block, decode_polygons
-from rtglint.parse.rows import _VALUE_DTYPE, RowCheck, RowPiece, _decode_block, _small, decode_rows
+from rtglint.parse.rows import (
+    _VALUE_DTYPE,
+    CHUNK,
+    RowCheck,
+    RowPiece,
+    _decode_block,
+    _small,
+    decode_rows,
+)
 
 Table = RowTable | PolygonList
 _FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
@@ -35,6 +43,10 @@ _FEW = 8  # lists the bulk decoder declined together are decoded each alone belo
 # as in its rows (10^4 objects of 10 polygons: 1.95 -> 1.41 s; 100 objects of 120: 89 -> 54
 # ms; lists of 25 KB and more, gathered, were no faster).
 GATHER_BELOW = 1 << 14
+# The lists of one kind are joined in blocks of at most 1 MiB, as big lists are decoded in
+# chunks of that size: the temporaries of a joined block stay bounded (10^4 objects of
+# 100 polygons, 26 MB: peak RSS 255 -> 191 MB, in the same time)
+JOINED = CHUNK
 
 
 @dataclass(slots=True)
@@ -69,6 +81,21 @@ def gatherable(pieces: Sequence[RowPiece]) -> bool:
             and piece.text.find("\x00", piece.start, piece.stop) < 0)
 
 
+def _groups(lists: list[Pending]) -> list[list[Pending]]:
+    """The lists in runs of at most :data:`JOINED` characters each (one list at least): a
+    joined block's temporaries stay a few times that size, however many lists a file has."""
+    groups: list[list[Pending]] = []
+    size = JOINED
+    for pending in lists:
+        length = pending.piece.stop - pending.piece.start
+        if size + length > JOINED:
+            groups.append([])
+            size = 0
+        groups[-1].append(pending)
+        size += length
+    return groups
+
+
 class SmallLists:
     """Collects small lists while the document is built; :meth:`decode` fills their tables."""
 
@@ -98,7 +125,8 @@ class SmallLists:
 
     def decode(self) -> None:
         for kind in self.kinds.values():
-            self._decode(kind, kind.lists)
+            for group in _groups(kind.lists):
+                self._decode(kind, group)
 
     # -- one kind --------------------------------------------------------------------------
     def _decode(self, kind: _Kind, lists: list[Pending]) -> None:
