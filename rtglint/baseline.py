@@ -16,12 +16,12 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.fingerprints import baseline_keys
+from rtglint.records import record
 
 BASELINE_VERSION = "1"
 NEVER_BASELINED = frozenset({"RTG001", "RTG901"})
@@ -31,7 +31,7 @@ class BaselineError(ValueError):
     """A baseline file that cannot be read or is not one; the message is one line."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class BaselineEntry:
     """One accepted finding. ``line`` and ``message`` are for people reading the file; only
     ``path``, ``code`` and ``key`` take part in matching."""

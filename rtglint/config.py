@@ -19,11 +19,12 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import TYPE_CHECKING, Any
 
 from rtglint.dialect import Dialect, Profile
 from rtglint.patterns import matches
+from rtglint.records import record
 from rtglint.registry import Severity
 
 if TYPE_CHECKING:
@@ -38,7 +39,7 @@ class ConfigError(ValueError):
     """A configuration file that cannot be used; ``str()`` is the one line to print."""
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Config:
     """One configuration file, validated. Patterns are relative to ``folder``."""
 

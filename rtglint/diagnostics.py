@@ -7,10 +7,11 @@ severity and message the engine stamped on it from the registry. Reporters see o
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import TYPE_CHECKING
 
 from rtglint.model.finding import Related
+from rtglint.records import record
 from rtglint.registry import Severity
 from rtglint.source import Span
 
@@ -18,7 +19,7 @@ if TYPE_CHECKING:
     from rtglint.rules.animation import StreamSummary
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Diagnostic:
     code: str
     name: str
@@ -40,7 +41,7 @@ class Diagnostic:
         return (self.span.line, self.span.column, self.code, self.message)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Omitted:
     """Findings of one code in one file that were counted instead of listed, because of
     ``--max-per-rule`` or ``--max-issues``."""
@@ -51,7 +52,7 @@ class Omitted:
     count: int
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class FileResult:
     """Everything found in one input. ``source_lines`` holds only the lines diagnostics
     point at (for the terminal reporter's excerpts), never the whole file. ``omitted``
@@ -77,7 +78,7 @@ class FileResult:
 FAIL_ON = ("error", "warning", "info")
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Summary:
     files: int
     errors: int
@@ -86,7 +87,7 @@ class Summary:
     hints: int
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Report:
     """A run. ``truncated`` is how many findings ``--max-issues`` left out (they are also
     counted in each file's ``omitted``); ``fail_on`` is the run's exit threshold."""

@@ -17,7 +17,7 @@ import os
 import stat
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import closing
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -27,6 +27,7 @@ from rtglint.diagnostics import Diagnostic, FileResult, Report
 from rtglint.dialect import Dialect, Profile, sniff_dialect, sniff_profile
 from rtglint.model.finding import Finding, Issue
 from rtglint.reading import decode, load
+from rtglint.records import record
 from rtglint.registry import Resources, Rule, RuleContext, Severity, checks_for, get
 from rtglint.resources import FolderResources
 from rtglint.selection import Selection
@@ -42,7 +43,7 @@ DEFAULT_MAX_FILE_SIZE = 2 << 30  # 2 GiB
 STDIN_PATH = "-"
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class LintOptions:
     dialect: Dialect | None = None
     profile: Profile | None = None
@@ -225,7 +226,7 @@ def _unreadable(path: str, reason: str, options: LintOptions) -> FileResult:
     return FileResult(path=path, dialect=None, profile=None, diagnostics=(diagnostic,))
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class TooLarge:
     """What :func:`read_limited` returns for a file over the size limit (it is not read)."""
 
@@ -291,7 +292,7 @@ def lint_path(path: str, options: LintOptions | None = None) -> FileResult:
     return _finished(lint_file(path, options).result, options)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Linted:
     """One file's result before the run-wide steps. With ``keep``, :func:`lint_file` also
     says what the result cache needs to keep it: the digest of the bytes that were linted

@@ -17,10 +17,11 @@ from __future__ import annotations
 
 import mmap
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import TYPE_CHECKING, BinaryIO
 
 from rtglint.model.finding import Finding, Issue
+from rtglint.records import record
 from rtglint.source import (
     CHECKPOINT,
     Buffer,
@@ -49,7 +50,7 @@ UTF8_BOM = b"\xef\xbb\xbf"
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 
 
-@dataclass(slots=True)
+@record(frozen=False)
 class DecodedText:
     """The decoded source (None when the bytes are not text) and what reading found."""
 
@@ -237,7 +238,7 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     return DecodedText(source, [])
 
 
-@dataclass(slots=True)
+@record(frozen=False)
 class _Pass:
     """What the reading pass found in a range of a file's bytes that starts a line: the tag
     lines (offset and line number of each), the start of every :data:`CHECKPOINT`-th line

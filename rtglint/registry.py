@@ -11,12 +11,12 @@ from __future__ import annotations
 import importlib
 import inspect
 from collections.abc import Callable, Iterable, Iterator
-from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any, Protocol
 
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.finding import Finding
+from rtglint.records import record
 
 if TYPE_CHECKING:
     from rtglint.model.document import Document
@@ -54,7 +54,7 @@ class Resources(Protocol):
     def texture_exists(self, path: str) -> bool | None: ...
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RuleContext:
     dialect: Dialect
     profile: Profile | None
@@ -69,7 +69,7 @@ class RuleContext:
 Check = Callable[["Document", RuleContext], Iterable[Finding]]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Rule:
     code: str
     name: str

@@ -25,14 +25,15 @@ from __future__ import annotations
 import errno
 import os
 import stat
-from dataclasses import dataclass
 from pathlib import Path, PurePosixPath, PureWindowsPath
+
+from rtglint.records import record
 
 HEADER_READ_LIMIT = 1 << 16
 MAX_NAME_LENGTH = 4096
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class BinInfo:
     status: str  # ok | missing | unsafe | not-regular | unreadable
     reason: str = ""

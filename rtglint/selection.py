@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass
 
+from rtglint.records import record
 from rtglint.registry import Rule, all_rules, get
 
 
@@ -36,7 +36,7 @@ def validate(selectors: Iterable[str]) -> None:
             )
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Selection:
     select: tuple[str, ...] = ()
     ignore: tuple[str, ...] = ()

@@ -11,19 +11,19 @@
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from rtglint.config import Config, ConfigFinder, read_config
 from rtglint.dialect import Dialect, Profile
 from rtglint.engine import STDIN_PATH, LintOptions
+from rtglint.records import record
 from rtglint.selection import Selection
 
 if TYPE_CHECKING:
     from rtglint.baseline import Baseline
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class CommandLine:
     """What the command line said; None where it said nothing."""
 

@@ -19,9 +19,10 @@ import mmap
 import re
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from functools import cache
 from typing import TYPE_CHECKING
+
+from rtglint.records import record
 
 if TYPE_CHECKING:
     import numpy as np
@@ -34,7 +35,7 @@ _PAGE = mmap.PAGESIZE
 Buffer = bytes | mmap.mmap
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Span:
     """A 1-based, end-exclusive region: ``line:column`` up to ``end_line:end_column``."""
 
@@ -48,7 +49,7 @@ class Span:
         return cls(line, column, line, column + max(width, 0))
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Hollow:
     """Rows left out of a hollowed text: file bytes ``[file_start, file_end)`` stand at
     ``[text_start, text_end)`` of the text, one line that stands for ``hidden`` more."""

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "rtglint"
 
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("source", ("rtglint", "rtglint.source", "rtglint.model.finding", "rtglint.reading",
+    ("source", ("rtglint", "rtglint.records", "rtglint.source", "rtglint.model.finding", "rtglint.reading",
                 "rtglint.collector", "rtglint.forking")),
     ("grammar", ("rtglint.dialect", "rtglint.parse.grammars")),
     ("model", ("rtglint.model", "rtglint.parse")),

@@ -15,13 +15,13 @@ objects; an object's rows of one kind are always in one batch.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from typing import Generic, TypeVar
 
 import numpy as np
 
 from rtglint.model.document import Document, ObjectSection
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
+from rtglint.records import record
 
 ALONE_ROWS = 256  # an object with at least this many rows is a batch of its own (no copy)
 BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
@@ -29,7 +29,7 @@ BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
 T = TypeVar("T", RowTable, PolygonList)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Batch(Generic[T]):
     """``rows`` holds the rows of ``objects``, object after object; ``starts[k]`` is the
     first row of ``objects[k]`` (and ``starts[-1]`` the number of rows)."""

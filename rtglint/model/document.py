@@ -8,7 +8,7 @@ section carries its structural ``pointer`` (``/objects/2``). Numeric rows live i
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -16,12 +16,13 @@ import numpy as np
 from rtglint.dialect import Dialect, Profile
 from rtglint.model.finding import Issue
 from rtglint.model.rows import PolygonList, RowTable
+from rtglint.records import record
 from rtglint.source import SourceText, Span
 
 _TOKEN = re.compile(r"[^ \t\r\n]+")  # as SourceText.token_span reads tokens
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Word:
     """One token as written, with where it is."""
 
@@ -29,7 +30,7 @@ class Word:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Count:
     """An integer token (a counter, an index, a level). ``value`` is None when it does not
     parse or does not fit in 32 bits (RTG106 was reported)."""
@@ -39,7 +40,7 @@ class Count:
     span: Span
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Real:
     text: str
     value: float
@@ -47,7 +48,7 @@ class Real:
 
 
 # --- preamble -------------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class HeaderLine:
     """HEADER_TITLE / HEADER_VERSION / HEADER_DATE and the text after it."""
 
@@ -55,7 +56,7 @@ class HeaderLine:
     value: Word | None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class CounterLine:
     """NUMBER_OF_OBJECTS <n>."""
 
@@ -63,7 +64,7 @@ class CounterLine:
     value: Count
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class FlagLine:
     """``OUTPUT_VERT_NORMS on``: the flag name and its value word (None when missing)."""
 
@@ -75,7 +76,7 @@ class FlagLine:
         return self.value is not None and self.value.text == "on"
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class SelectionLine:
     """TEXTURE_MODE color|per_shader|per_polygon (rtg18)."""
 
@@ -84,7 +85,7 @@ class SelectionLine:
 
 
 # --- materials (rtg20) ----------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class MaterialProperty:
     """AMBIENT/DIFFUSE/SPECULAR/EMMISION (3 reals), SHININESS/TRANSPARENCY (1 real)."""
 
@@ -92,7 +93,7 @@ class MaterialProperty:
     values: tuple[Real, ...]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class TexturePath:
     """TEXTURE_FILENAME <path> (Maya) or FILENAME <channel> file <path> (PowerAnimator)."""
 
@@ -101,7 +102,7 @@ class TexturePath:
     path: Word
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Material:
     tag: Word
     index: Count
@@ -112,7 +113,7 @@ class Material:
     pointer: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class MaterialList:
     tag: Word
     count: Count | None
@@ -122,7 +123,7 @@ class MaterialList:
 
 
 # --- hierarchy ------------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class TransformLine:
     """``tran: x y z`` and its kin, ``ltm0: a b c d``, ``localTM:`` + 16 numbers."""
 
@@ -130,7 +131,7 @@ class TransformLine:
     values: tuple[Real, ...]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class HierarchyNode:
     level: Count
     kind: Word  # G or P
@@ -150,7 +151,7 @@ class HierarchyNode:
         return None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class HierarchyList:
     tag: Word
     info_level: Word | None  # H, HX, HXP, MAT4x4
@@ -162,7 +163,7 @@ class HierarchyList:
 
 
 # --- objects --------------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class ObjectCounter:
     """``v26``: the letter, the declared count, and the token."""
 
@@ -172,14 +173,14 @@ class ObjectCounter:
     text: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class UsesMaterial:
     tag: Word
     index: Count | None
     name: Word | None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RowCut:
     """Rows ``start:stop`` of a table decoded together with other lists' rows
     (:mod:`rtglint.parse.small_lists`), cut out (``whole.part``) only when a rule asks for
@@ -212,7 +213,7 @@ class _ListRows:
         return table.stop - table.start if isinstance(table, RowCut) else len(table)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RowList(_ListRows):
     """VERTEX / COLOR / NORMAL / TEXCOORD: the tag line and its rows (``rows``: a RowTable)."""
 
@@ -225,7 +226,7 @@ class RowList(_ListRows):
         def rows(self) -> RowTable: ...
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class PolygonSection(_ListRows):
     """POLYGON: the tag line and its rows (``rows``: a PolygonList)."""
 
@@ -237,7 +238,7 @@ class PolygonSection(_ListRows):
         def rows(self) -> PolygonList: ...
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class ObjectSection:
     start: Word  # the OBJECT_START tag
     name: Word | None
@@ -261,7 +262,7 @@ class ObjectSection:
 
 
 # --- texture table (rtg18) ------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class TextureEntry:
     index: Count | None  # only with SHOW_INDEX_COUNTERS on
     pixel_format: Word
@@ -278,7 +279,7 @@ class TextureEntry:
                     self.byte_size.span.end_column)
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class TextureTable:
     tag: Word
     bin_name: Word
@@ -295,7 +296,7 @@ class TextureTable:
 
 
 # --- animation ------------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class FrameRecord:
     """One node's transform inside a FRAME: Maya ``OBJECT <name>`` + lines, a PowerAnimator
     hierarchy-style node line + lines, or bare transform lines (name None)."""
@@ -305,7 +306,7 @@ class FrameRecord:
     pointer: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Frame:
     tag: Word
     number: Real | None
@@ -313,7 +314,7 @@ class Frame:
     pointer: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class AnimationList:
     tag: Word
     frames: tuple[Frame, ...]
@@ -321,7 +322,7 @@ class AnimationList:
     pointer: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Stream:
     """The lines of an AnimRTG stream (``0001.0: X_Rotate 1.58 Y_Rotate 0.928``), column by
     column: for line ``k`` its line in the file (``lines[k]``) and its frame (``frames[k]``),
@@ -376,7 +377,7 @@ def _token(source: SourceText, line: int, index: int) -> tuple[str, Span]:
 
 
 # --- the document ---------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class Document:
     dialect: Dialect
     profile: Profile | None

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 
+from rtglint.records import record
 from rtglint.source import Span
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Related:
     """The other end of a mismatch: where the declaration or first occurrence is."""
 
@@ -16,7 +17,7 @@ class Related:
     message: str
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Finding:
     """One defect at one place. ``args`` fill the rule's message template."""
 
@@ -26,7 +27,7 @@ class Finding:
     related: tuple[Related, ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class Issue:
     """A finding whose code is intrinsic (found while reading or parsing, not by a rule)."""
 

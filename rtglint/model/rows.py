@@ -8,14 +8,14 @@ source text for a column only when they report something.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from rtglint.records import record
 
 NO_NUM_VERTS = int(np.iinfo(np.int64).min)  # PolygonList.num_verts where none was written
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class RowTable:
     """Rows of VERTEX, NORMAL, TEXCOORD or COLOR.
 
@@ -63,7 +63,7 @@ def unsigned(index: np.ndarray) -> np.ndarray:
     return index.view(f"u{index.dtype.itemsize}")
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class IndexGroup:
     """One of a polygon's index groups (``v``, ``n`` or ``t``) for every polygon, in CSR form:
     polygon ``i`` has ``index[start[i]:start[i+1]]``; ``present[i]`` says it wrote the group."""
@@ -90,7 +90,7 @@ class IndexGroup:
                           present=self.present[start:stop])
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class PolygonList:
     """The rows of one POLYGON list.
 

@@ -49,12 +49,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
 from rtglint.model.document import HierarchyList, HierarchyNode, TransformLine
+from rtglint.records import record
 
 LTM_TAGS = ("ltm0:", "ltm1:", "ltm2:", "ltm3:")
 
@@ -66,7 +66,7 @@ class HasTransforms(Protocol):
     def transforms(self) -> tuple[TransformLine, ...]: ...
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class NodeTransform:
     """One hierarchy node's matrices (4×4 float64, column convention).
 

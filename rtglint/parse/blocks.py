@@ -23,12 +23,12 @@ import re
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from rtglint.model.document import Word
 from rtglint.parse.grammars import rows_at
 from rtglint.parse.rows import RowPiece
+from rtglint.records import record
 from rtglint.source import Span
 
 if TYPE_CHECKING:
@@ -40,7 +40,7 @@ _LIST_KIND = {"VERTEX": "vertex_list", "COLOR": "color_list", "NORMAL": "normal_
 
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class ListText:
     """A VERTEX, COLOR, NORMAL, TEXCOORD or POLYGON list as written."""
 
@@ -50,14 +50,14 @@ class ListText:
     pieces: tuple[RowPiece, ...]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class UsesText:
     tag: Word
     index: Word | None
     name: Word | None
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class ObjectText:
     """An object section as written: what the builder makes an ObjectSection of."""
 

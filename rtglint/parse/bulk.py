@@ -8,12 +8,12 @@ numbers of a block in one call, without a Python loop over rows.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from rtglint.records import record
 
-@dataclass(frozen=True, slots=True, eq=False)
+
+@record(eq=False)
 class BlockTokens:
     """The tokens of one block of text.
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
 from typing import TypeVar
 
 from lark import Token, Tree
@@ -50,6 +49,7 @@ from rtglint.parse.rows import INT32_MAX, RowCheck, RowPiece
 from rtglint.parse.shared_lists import Deferred, SharedLists, size_of
 from rtglint.parse.small_lists import Pending, SmallLists, gatherable
 from rtglint.parse.stream import StreamColumns
+from rtglint.records import record
 from rtglint.source import SourceText, Span
 
 T = TypeVar("T")
@@ -70,7 +70,7 @@ def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None
     return document
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class _ObjectParts:
     """An object section whose small lists are decoded with the document's others
     (:mod:`rtglint.parse.small_lists`): built once their tables are there."""
@@ -521,10 +521,10 @@ class _Builder:
         for i, frame in enumerate(self.subtrees(tree)):
             frame_path = f"{base}/frames/{i}"
             records = []
-            for j, record in enumerate(self.subtrees(frame)):
-                kind = str(record.data)
-                name = None if kind == "bare_record" else self.word(self.first(record, "NAME"))
-                records.append(FrameRecord(name, self.transforms(list(self.subtrees(record))),
+            for j, entry in enumerate(self.subtrees(frame)):
+                kind = str(entry.data)
+                name = None if kind == "bare_record" else self.word(self.first(entry, "NAME"))
+                records.append(FrameRecord(name, self.transforms(list(self.subtrees(entry))),
                                            f"{frame_path}/records/{j}"))
             tag = frame.children[0]
             assert isinstance(tag, Token)

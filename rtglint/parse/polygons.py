@@ -17,7 +17,6 @@ row is reported at its token (the generic machinery is :mod:`rtglint.parse.rows`
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -43,6 +42,7 @@ from rtglint.parse.rows import (
     _line_numbers,
     from_file,
 )
+from rtglint.records import record
 from rtglint.source import SourceText, give_back
 
 _TAGS = frozenset(("v", "n", "t", "N", "T", "C", "RGB"))
@@ -641,7 +641,7 @@ def _polygons_from_markers(piece: RowPiece, kind: np.ndarray, marks: np.ndarray,
                                  colours=colours)
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@record(eq=False)
 class _Layout:
     """Where a block's rows are: the block line of each row, the row of each token, each
     row's first token, and the number of tokens (those ``group`` and ``values`` describe)."""

@@ -15,7 +15,7 @@ Recovery is line-oriented, like the format:
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from lark import Lark, Token, Tree
@@ -27,6 +27,7 @@ from rtglint.model.finding import Finding, Issue, Related
 from rtglint.parse import messages
 from rtglint.parse.blocks import ObjectText, collecting, read_objects_whole
 from rtglint.parse.grammars import parser
+from rtglint.records import record
 from rtglint.source import SourceText, Span
 
 MAX_SYNTAX_ISSUES = 1000
@@ -65,7 +66,7 @@ def token_span(token: Token) -> Span:
     return Span(line, column, end_line, end_column)
 
 
-@dataclass
+@record(frozen=False)
 class ParseResult:
     trees: list[Tree] = field(default_factory=list)
     issues: list[Issue] = field(default_factory=list)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import closing
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any, TypeVar
 
 import numpy as np
@@ -25,6 +25,7 @@ from rtglint.dialect import Dialect
 from rtglint.model.finding import Finding, Issue
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import bulk, messages, split
+from rtglint.records import record
 from rtglint.source import Buffer, SourceText, Span, count_byte, give_back, read_range, release
 
 INT32_MAX = 2**31 - 1
@@ -32,7 +33,7 @@ _NUMERIC_BYTES = bulk.byte_table(b"0123456789.+-eE \t\r\n")
 _FRACTION_BYTES = bulk.byte_table(b".eE")
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RowPiece:
     """Rows from ``line`` on: ``text[start:end]`` (``end`` -1: to the end of ``text``), or a
     skipped row (``bad``). ``text`` may be the whole file: nothing is copied until a chunk is
@@ -172,7 +173,7 @@ def _decoded_in_two(piece: RowPiece, fast: Callable[[RowPiece], _Decoded | None]
 IssueSink = Callable[[Issue], None]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class RowCheck:
     """What a row of one list must look like, and where to report one that does not."""
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from contextlib import closing
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from rtglint import forking
 from rtglint.model.finding import Issue
@@ -23,12 +23,13 @@ from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import split
 from rtglint.parse.polygons import decode_polygons
 from rtglint.parse.rows import RowCheck, RowPiece, decode_rows, from_file
+from rtglint.records import record
 
 Table = RowTable | PolygonList
 SHARE_AT = 1 << 22  # lists adding up to 4 MiB or more are shared with a second process
 
 
-@dataclass(slots=True)
+@record(frozen=False)
 class Deferred:
     """One list waiting for its table (``width`` 0: a POLYGON list)."""
 

@@ -19,7 +19,7 @@ bad row is reported at its token. The result is the table each list would have g
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 
 import numpy as np
 
@@ -36,6 +36,7 @@ from rtglint.parse.rows import (
     _small,
     decode_rows,
 )
+from rtglint.records import record
 
 Table = RowTable | PolygonList
 _FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
@@ -49,7 +50,7 @@ GATHER_BELOW = 1 << 14
 JOINED = CHUNK
 
 
-@dataclass(slots=True)
+@record(frozen=False)
 class Pending:
     """One list waiting for its table."""
 
@@ -59,7 +60,7 @@ class Pending:
     table: Table | RowCut | None = None
 
 
-@dataclass(slots=True)
+@record(frozen=False)
 class _Kind:
     name: str  # vertex, color, normal, texcoord, polygon
     width: int  # 0: POLYGON

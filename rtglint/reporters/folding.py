@@ -8,14 +8,14 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 from rtglint.diagnostics import Diagnostic
+from rtglint.records import record
 
 FOLD_LIMIT = 20
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class FoldedCode:
     """The findings of one code that were counted instead of shown."""
 

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import json
 from collections import Counter
-from dataclasses import dataclass
 from typing import Any, TextIO
 
 from rtglint.diagnostics import Report
+from rtglint.records import record
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class CodeCount:
     code: str
     name: str

@@ -12,7 +12,6 @@ from __future__ import annotations
 import os
 from collections import Counter
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -20,6 +19,7 @@ import numpy as np
 from rtglint.dialect import Dialect
 from rtglint.model.document import Document, Real, Stream
 from rtglint.model.finding import Finding, Related, pointer
+from rtglint.records import record
 from rtglint.registry import RuleContext, Severity, engine_code, rule
 from rtglint.source import Span
 
@@ -328,7 +328,7 @@ engine_code(
 )
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class FrameRange:
     """The frames a stream covers: first, last, the first step (0 for one frame) and how
     many frames it has."""
@@ -380,7 +380,7 @@ def _majority(ranges: Sequence[FrameRange]) -> tuple[tuple[float, float, float],
     return key, sample[key], counts[key]
 
 
-@dataclass(frozen=True, slots=True)
+@record
 class StreamSummary:
     """What the stream-set check needs of one stream: its frame range and the width of its
     first line (where a finding points)."""

@@ -14,7 +14,6 @@ because rules never set their own severity.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,6 +22,7 @@ from rtglint.model.batches import polygon_batches, row_batches
 from rtglint.model.document import Document, FlagLine, HierarchyList, ObjectSection, RowList, Word
 from rtglint.model.finding import Finding, Related, pointer
 from rtglint.model.rows import IndexGroup, PolygonList
+from rtglint.records import record
 from rtglint.registry import RuleContext, Severity, engine_code, rule
 from rtglint.source import Span
 
@@ -71,7 +71,7 @@ TEXTURED_MODES: tuple[str, ...] = ()
 
 
 # --- flag state -----------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class FlagState:
     """What a flag says: ``on`` True/False, or None when unknown (line missing or its value
     not on/off: RTG409). ``line`` is None when the line is absent."""

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass
 
 from rtglint.dialect import Dialect
 from rtglint.model.document import Document, TextureTable
 from rtglint.model.finding import Finding, Related
+from rtglint.records import record
 from rtglint.registry import BinFile, RuleContext, Severity, rule
 
 MAX_RESOLUTION = 256
@@ -33,7 +33,7 @@ END_TEXTURE_TABLE tri.bin
 
 
 # --- the .bin header --------------------------------------------------------------------------
-@dataclass(frozen=True, slots=True)
+@record
 class BinHeader:
     """What the header text says: ``version`` after ``ver``, ``date`` after ``date``
     (None where the tag is not found)."""
