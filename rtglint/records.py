@@ -69,8 +69,13 @@ def _make(cls: T, *, frozen: bool, eq: bool) -> T:
     own = set(cls.__dict__)
     if cls.__dict__.get("__hash__", 0) is None and "__eq__" in own:
         own.discard("__hash__")  # set to None by Python for a body's own __eq__, not by hand
+    undocumented = cls.__dict__.get("__doc__") is None
+    if undocumented:  # else the standard decorator asks inspect for a signature: 1.3 ms
+        cls.__doc__ = "-"  # any text: the standard decorator tests the doc for truth
     made = dataclasses.dataclass(cls, init=False, repr=False, eq=False, slots=True)
     fields = dataclasses.fields(made)
+    if undocumented:  # the standard decorator's doc, without the annotations
+        made.__doc__ = f"{made.__name__}({', '.join(f.name for f in fields)})"
     names = tuple(f.name for f in fields)
     values = _getter(names)
     methods: dict[str, Any] = {

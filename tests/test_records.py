@@ -163,3 +163,12 @@ def test_a_record_with_no_fields() -> None:
 
     assert Empty() == Empty() and hash(Empty()) == hash(())
     assert repr(Empty()).endswith("Empty()")
+
+
+def test_an_undocumented_record_is_documented_by_its_fields() -> None:
+    @record
+    class Bare:
+        a: int
+        b: str = "b"
+
+    assert Bare.__doc__ == "Bare(a, b)"
