@@ -127,15 +127,20 @@ def bench_files(files: Sequence[Path], reader: Path | None, rounds: int) -> list
 def bench_startup(rounds: int, out: Path) -> list[str]:
     """``rtglint check --format concise`` on a 5 KB file against ``python -c "import lark"``,
     alternately (so that a busy moment of the machine hits both), ``3 × rounds`` runs each
-    (at least 7) after one warm-up run of each (it writes the bytecode). The target is measured on runs
-    that lint (``--no-cache``); where the build has a cache, the same command with a warm
-    cache (the file unchanged since the warm-up) is shown too, as a second ratio."""
+    (at least 7) after one warm-up run of each (it writes the bytecode), with the floors the
+    dependencies set (``import typer, lark`` and ``import numpy, typer, lark``) beside them.
+    The target is measured on runs that lint (``--no-cache``); where the build has a cache,
+    the same command with a warm cache (the file unchanged since the warm-up) is shown too,
+    as a second ratio."""
     target = CORPUS_MAN if CORPUS_MAN.exists() else ROOT / "examples" / "rtg20" / "plane_maya.rtg"
     no_cache = _no_cache()
     commands = {
         "lark": [sys.executable, "-c", "import lark"],
         "rtglint": rtglint_argv("check", "--format", "concise", *no_cache, str(target)),
     }
+    # the floors the dependencies set, before any of rtglint runs (imports only)
+    floors = {"typer, lark": "import typer, lark", "numpy, typer, lark": "import numpy, typer, lark"}
+    commands |= {name: [sys.executable, "-c", code] for name, code in floors.items()}
     if no_cache:
         cache_dir = out / "startup_cache"
         shutil.rmtree(cache_dir, ignore_errors=True)
@@ -157,6 +162,8 @@ def bench_startup(rounds: int, out: Path) -> list[str]:
         f"{statistics.median(lint):.3f} ({min(lint):.3f}–{max(lint):.3f}) |",
         f"| ratio (target ≤ 1.5) | {ratio:.2f} |",
     ]
+    rows += [f"| floor: python -c 'import {name}' | {statistics.median(walls[name]):.3f} "
+             f"(ratio {statistics.median(walls[name]) / statistics.median(lark):.2f}) |" for name in floors]
     if "cached" in walls:
         cached = walls["cached"]
         rows += [f"| the same with a warm cache (no `--no-cache`) | {statistics.median(cached):.3f} "
