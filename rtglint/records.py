@@ -1,4 +1,4 @@
-"""Records: the model's frozen, slotted dataclasses, made for a seventh of the start-up cost.
+"""Records: the model's frozen, slotted dataclasses, made for a quarter of the start-up cost.
 
 ``@record`` gives a class what ``@dataclass(frozen=True, slots=True)`` gives it, and it *is*
 a dataclass: :func:`dataclasses.fields`, :func:`dataclasses.replace`,
@@ -9,7 +9,8 @@ compiles each of ``__init__``, ``__repr__``, ``__eq__``, ``__hash__``, ``__setat
 makes some 70 classes, about 55 ms of a 200 ms run. Here the standard decorator only reads
 the fields and builds the slotted class (``init=False, repr=False, eq=False``: no
 ``exec``); ``__init__``, which must have the fields' own signature, is compiled with one
-``exec``, and the rest are closures over an :func:`operator.attrgetter` of the fields.
+``exec``, and the rest are closures over an :func:`operator.attrgetter` of the fields:
+about 0.25 ms a class, 15–19 ms for the 68 of a small run instead of 55–60 ms.
 
 The methods behave as the standard ones do: ``__eq__`` compares the compared fields of two
 instances of the same class (else ``NotImplemented``); ``__hash__`` hashes them when the
