@@ -65,16 +65,18 @@ class Run:
         return next(f for f in self.report["files"] if f["path"] == str(path))
 
 
-def cli(*args: str | Path, cwd: Path | None = None, env: dict[str, str] | None = None) -> Run:
-    """``rtglint check --format json ARGS`` as a subprocess; fails after :data:`LIMIT` s."""
+def cli(*args: str | Path, cwd: Path | None = None, env: dict[str, str] | None = None,
+        limit: float = LIMIT) -> Run:
+    """``rtglint check --format json ARGS`` as a subprocess; fails after ``limit`` s (a hang
+    guard, not a speed test)."""
     command = [sys.executable, "-m", "rtglint", "check", "--format", "json", "--debug",
                "--no-cache", *map(str, args)]
     started = time.monotonic()
     try:
-        done = subprocess.run(command, capture_output=True, timeout=LIMIT, cwd=cwd, env=env,
+        done = subprocess.run(command, capture_output=True, timeout=limit, cwd=cwd, env=env,
                               stdin=subprocess.DEVNULL)
     except subprocess.TimeoutExpired:
-        pytest.fail(f"rtglint took more than {LIMIT} s: {command[4:]}")
+        pytest.fail(f"rtglint took more than {limit} s: {command[4:]}")
     seconds = time.monotonic() - started
     assert done.stdout, done.stderr.decode(errors="replace")
     report = json.loads(done.stdout)
@@ -84,10 +86,11 @@ def cli(*args: str | Path, cwd: Path | None = None, env: dict[str, str] | None =
     return Run(done.returncode, report, seconds, done.stderr.decode(errors="replace"))
 
 
-def lint_file(tmp_path: Path, data: bytes, name: str = "asset.rtg", *options: str) -> Run:
+def lint_file(tmp_path: Path, data: bytes, name: str = "asset.rtg", *options: str,
+              limit: float = LIMIT) -> Run:
     path = tmp_path / name
     path.write_bytes(data)
-    run = cli(*options, path)
+    run = cli(*options, path, limit=limit)
     check_json_file(data, run.file(path))  # every diagnostic inside the file
     return run
 
@@ -417,7 +420,10 @@ def objects(count: int) -> bytes:
 
 
 def test_hundred_thousand_objects(tmp_path):
-    run = lint_file(tmp_path, objects(100_000))
+    # 9 MB of 10^5 objects: about 5 s on a quiet day here and 11 s on a slow one (some 60 µs
+    # an object), so the guard is 60 s; a cost that grew with the square of the objects
+    # would take hours
+    run = lint_file(tmp_path, objects(100_000), limit=60.0)
     assert (run.status, run.codes) == (0, set())
 
 
