@@ -2,7 +2,8 @@
 give, within 10 seconds.
 
 Most tests run ``python -m rtglint check --format json`` as a subprocess with a 10 s
-timeout (so a hang fails the test instead of the run). Inputs that need the file system to
+timeout (so a hang fails the test instead of the run); the 10^5-object file has 60 s, as
+it takes 5–11 s on this machine from one hour to the next. Inputs that need the file system to
 misbehave on cue (a permission error, a file deleted between discovery and reading) run the
 CLI in-process with ``CliRunner`` and a monkeypatched ``open``/``expand``: the tests run as
 root, and root reads a ``chmod 000`` file (and searches a ``chmod 000`` folder) all the same,
