@@ -27,7 +27,7 @@ import dataclasses
 import reprlib
 from collections.abc import Callable
 from operator import attrgetter
-from typing import Any, TypeVar, dataclass_transform, overload
+from typing import Any, TypeVar, cast, dataclass_transform, overload
 
 __all__ = ["record"]
 
@@ -73,7 +73,7 @@ def _make(cls: T, *, frozen: bool, eq: bool) -> T:
     undocumented = cls.__dict__.get("__doc__") is None
     if undocumented:  # else the standard decorator asks inspect for a signature: 1.3 ms
         cls.__doc__ = "-"  # any text: the standard decorator tests the doc for truth
-    made = dataclasses.dataclass(cls, init=False, repr=False, eq=False, slots=True)
+    made = cast(T, dataclasses.dataclass(cls, init=False, repr=False, eq=False, slots=True))
     fields = dataclasses.fields(made)
     if undocumented:  # the standard decorator's doc, without the annotations
         made.__doc__ = f"{made.__name__}({', '.join(f.name for f in fields)})"

@@ -17,6 +17,7 @@ row is reported at its token (the generic machinery is :mod:`rtglint.parse.rows`
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import fields
 
 import numpy as np
 
@@ -212,7 +213,7 @@ def _indices(values: np.ndarray) -> np.ndarray:
     return values if values.dtype == np.int32 else values.astype(np.int32)
 
 
-_PLAIN_COLUMNS = tuple(name for name in PolygonList.__slots__ if name not in ("v", "n", "t"))
+_PLAIN_COLUMNS = tuple(f.name for f in fields(PolygonList) if f.name not in ("v", "n", "t"))
 
 
 class _PolygonMerge:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import closing
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any, TypeVar
 
 import numpy as np
@@ -257,7 +257,7 @@ def decode_rows(
             first = table
             continue
         if not columns:
-            columns = {name: _Column() for name in RowTable.__slots__}
+            columns = {f.name: _Column() for f in fields(RowTable)}
             _add_columns(columns, first, total / done)
         _add_columns(columns, table, total / done)
     if first is None:
@@ -339,7 +339,7 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
         rows = firsts[-1] + int(parts[-1])  # type: ignore[arg-type]
         table = _plain_table(values[:rows], _consecutive_lines(piece.line, rows))
     else:
-        columns = {name: _Column() for name in RowTable.__slots__}
+        columns = {f.name: _Column() for f in fields(RowTable)}
         for k, part in enumerate(parts):
             if isinstance(part, int):
                 part = _plain_table(values[firsts[k] : firsts[k] + part], _consecutive_lines(piece.line + firsts[k], part))
