@@ -116,16 +116,24 @@ class ObjectReader:
         def word(match: re.Match[str], group: str) -> Word:
             start, stop = match.span(group)
             column = start - line_start + 1
-            return Word(match.group(group), Span(line, column, line, column + stop - start))
+            return Word(text[start:stop], Span(line, column, line, column + stop - start))
 
         def optional(match: re.Match[str], group: str) -> Word | None:
-            return word(match, group) if match.start(group) >= 0 else None
+            start, stop = match.span(group)
+            if start < 0:
+                return None
+            column = start - line_start + 1
+            return Word(text[start:stop], Span(line, column, line, column + stop - start))
 
         def next_line(match: re.Match[str]) -> None:
             nonlocal pos, line, line_start
             start, stop = match.span("nl")
-            line += text.count("\n", start, stop)
-            line_start = text.rfind("\n", start, stop) + 1
+            if stop - start == 1:  # one line end, the common case (no bare CR reaches here)
+                line += 1
+                line_start = stop
+            else:
+                line += text.count("\n", start, stop)
+                line_start = text.rfind("\n", start, stop) + 1
             pos = stop
 
         head = self.header.match(text, pos, limit)
