@@ -80,7 +80,7 @@ def _make(cls: T, *, frozen: bool, eq: bool) -> T:
     names = tuple(f.name for f in fields)
     values = _getter(names)
     methods: dict[str, Any] = {
-        "__init__": _init(made, fields, frozen),
+        "__init__": _init(fields, frozen),
         "__repr__": _repr(tuple(f.name for f in fields if f.repr)),
         "__reduce__": lambda self: (self.__class__, values(self)),
     }
@@ -110,28 +110,31 @@ def _getter(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
     return lambda self: ()
 
 
-def _init(cls: type, fields: tuple[dataclasses.Field[Any], ...], frozen: bool) -> Any:
+def _init(fields: tuple[dataclasses.Field[Any], ...], frozen: bool) -> Any:
     """``__init__(self, <fields>)``, setting each field (through ``object.__setattr__`` when
-    frozen); a ``default_factory`` is called for each instance that is not given the field."""
-    space: dict[str, Any] = {"_set": object.__setattr__, "_FACTORY": _FACTORY}
+    frozen); a ``default_factory`` is called for each instance that is not given the field.
+    The names it uses besides the fields' are dunders no field has (``self`` is renamed
+    when a field is called that, as the standard decorator does)."""
+    space: dict[str, Any] = {"__record_set__": object.__setattr__, "__record_factory__": _FACTORY}
+    me = "__record_self__" if any(f.name == "self" for f in fields) else "self"
     params: list[str] = []
     body: list[str] = []
     for index, f in enumerate(fields):
         value = f.name
         if f.default is not _MISSING:
-            space[f"_default{index}"] = f.default
-            params.append(f"{f.name}=_default{index}")
+            space[f"__record_default{index}__"] = f.default
+            params.append(f"{f.name}=__record_default{index}__")
         elif f.default_factory is not _MISSING:
-            space[f"_factory{index}"] = f.default_factory
-            params.append(f"{f.name}=_FACTORY")
-            value = f"_factory{index}() if {f.name} is _FACTORY else {f.name}"
+            space[f"__record_make{index}__"] = f.default_factory
+            params.append(f"{f.name}=__record_factory__")
+            value = f"__record_make{index}__() if {f.name} is __record_factory__ else {f.name}"
         else:
             params.append(f.name)
         if frozen:
-            body.append(f"    _set(self, {f.name!r}, {value})")
+            body.append(f"    __record_set__({me}, {f.name!r}, {value})")
         else:
-            body.append(f"    self.{f.name} = {value}")
-    source = f"def __init__(self, {', '.join(params)}):\n" + ("\n".join(body) or "    pass") + "\n"
+            body.append(f"    {me}.{f.name} = {value}")
+    source = f"def __init__({', '.join([me, *params])}):\n" + ("\n".join(body) or "    pass") + "\n"
     made: dict[str, Any] = {}
     exec(source, space, made)  # noqa: S102 - source built above from the field names only
     init = made["__init__"]

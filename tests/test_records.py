@@ -172,3 +172,15 @@ def test_an_undocumented_record_is_documented_by_its_fields() -> None:
         b: str = "b"
 
     assert Bare.__doc__ == "Bare(a, b)"
+
+
+def test_fields_may_have_the_names_init_uses() -> None:
+    @record
+    class Odd:
+        self: int
+        _set: int = 2
+        _FACTORY: list[int] = field(default_factory=list)
+
+    odd = Odd(1)
+    assert (odd.self, odd._set, odd._FACTORY) == (1, 2, [])
+    assert Odd(self=3, _set=4, _FACTORY=[5]) == Odd(3, 4, [5])
