@@ -119,11 +119,7 @@ class ObjectReader:
             return Word(text[start:stop], Span(line, column, line, column + stop - start))
 
         def optional(match: re.Match[str], group: str) -> Word | None:
-            start, stop = match.span(group)
-            if start < 0:
-                return None
-            column = start - line_start + 1
-            return Word(text[start:stop], Span(line, column, line, column + stop - start))
+            return word(match, group) if match.start(group) >= 0 else None
 
         def next_line(match: re.Match[str]) -> None:
             nonlocal pos, line, line_start

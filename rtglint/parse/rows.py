@@ -30,6 +30,7 @@ from rtglint.source import Buffer, SourceText, Span, count_byte, give_back, read
 
 INT32_MAX = 2**31 - 1
 _NUMERIC_BYTES = bulk.byte_table(b"0123456789.+-eE \t\r\n")
+_TABLE_COLUMNS = tuple(f.name for f in fields(RowTable))  # what a list's chunks are merged by
 _FRACTION_BYTES = bulk.byte_table(b".eE")
 
 
@@ -257,7 +258,7 @@ def decode_rows(
             first = table
             continue
         if not columns:
-            columns = {f.name: _Column() for f in fields(RowTable)}
+            columns = {name: _Column() for name in _TABLE_COLUMNS}
             _add_columns(columns, first, total / done)
         _add_columns(columns, table, total / done)
     if first is None:
@@ -339,7 +340,7 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
         rows = firsts[-1] + int(parts[-1])  # type: ignore[arg-type]
         table = _plain_table(values[:rows], _consecutive_lines(piece.line, rows))
     else:
-        columns = {f.name: _Column() for f in fields(RowTable)}
+        columns = {name: _Column() for name in _TABLE_COLUMNS}
         for k, part in enumerate(parts):
             if isinstance(part, int):
                 part = _plain_table(values[firsts[k] : firsts[k] + part], _consecutive_lines(piece.line + firsts[k], part))
