@@ -1,4 +1,4 @@
-"""The big-file path: a memory-mapped, hollowed text and file-backed row decoding give the
+"""The big-file path: a memory-mapped, elided text and file-backed row decoding give the
 same findings as the ordinary path, for clean and broken files alike (thresholds lowered
 so that small inputs take it)."""
 
@@ -15,6 +15,7 @@ from rtglint.engine import file as engine
 from rtglint.engine.file import lint_path
 from rtglint.parse.rows import numeric as rows
 from rtglint.reading import decode as reading
+from rtglint.reading import file_bytes
 from rtglint.support import forking
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
@@ -43,8 +44,8 @@ def _calls(monkeypatch: pytest.MonkeyPatch, owner: object, name: str) -> list[tu
 
 @pytest.fixture
 def small_thresholds(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(reading, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     monkeypatch.setattr(rows, "CHUNK", 4096)
 
@@ -73,10 +74,10 @@ def _variants(base: str) -> dict[str, str]:
 def _variant_and_findings(path: Path, monkeypatch: pytest.MonkeyPatch, name: str,
                           objects: int = 1) -> tuple[str, list[tuple[object, ...]]]:
     """Variant ``name`` of a 2000-polygon Maya file written to ``path``, and its findings
-    the ordinary way (never hollowed)."""
+    the ordinary way (never elided)."""
     text = _variants(generate.maya(2000, objects=objects).replace("\r\n", "\n"))[name]
     path.write_bytes(text.encode("latin-1"))
-    monkeypatch.setattr(reading, "HOLLOWED_AT", 1 << 60)
+    monkeypatch.setattr(reading, "ELIDE_FILES_FROM", 1 << 60)
     expected = _findings(path)
     if name in ("findings", "bad_row", "stray_tag"):
         assert expected
@@ -85,31 +86,31 @@ def _variant_and_findings(path: Path, monkeypatch: pytest.MonkeyPatch, name: str
 
 @pytest.mark.parametrize("loaded", ["mapped", "read"])
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "stray_tag", "crlf", "no_final_newline"])
-def test_hollowed_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+def test_elided_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                name: str, loaded: str) -> None:
     path = tmp_path / "big.rtg"
     _, expected = _variant_and_findings(path, monkeypatch, name)
     if loaded == "mapped":
-        monkeypatch.setattr(reading, "MAP_AT", 1)
-    else:  # read into bytes, and hollowed all the same
-        monkeypatch.setattr(reading, "HOLLOWED_AT", 1)
-    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+        monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+    else:  # read into bytes, and elided all the same
+        monkeypatch.setattr(reading, "ELIDE_FILES_FROM", 1)
+    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     monkeypatch.setattr(rows, "CHUNK", 4096)
     if loaded == "read" and name != "no_final_newline":
         source = reading.decode(path.read_bytes(), str(path)).source
-        assert source is not None and source.hollows
+        assert source is not None and source.elided
     assert _findings(path) == expected
 
 
-def test_hollowed_text_keeps_lines_and_leaves_rows_out(tmp_path: Path, small_thresholds: None) -> None:
+def test_elided_text_keeps_lines_and_leaves_rows_out(tmp_path: Path, small_thresholds: None) -> None:
     text = generate.maya(2000).replace("\r\n", "\n")
     path = tmp_path / "big.rtg"
     path.write_bytes(text.encode())
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
+        data = file_bytes.load(handle, path.stat().st_size)
     source = reading.decode(data, str(path)).source
-    assert source is not None and source.hollows
+    assert source is not None and source.elided
     assert len(source.text) < len(text) // 4
     assert source.line_count == text.count("\n")
     lines = text.split("\n")
@@ -117,7 +118,7 @@ def test_hollowed_text_keeps_lines_and_leaves_rows_out(tmp_path: Path, small_thr
         assert source.line_text(number) == lines[number - 1]
 
 
-def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
+def test_pa20_and_rtg18_take_the_elided_path_with_the_same_findings(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     rtg18, binary = generate.rtg18(3000, "big.bin")
     texts = {"pa.rtg": generate.pa20(3000), "big.rtg": rtg18}
@@ -126,8 +127,8 @@ def test_pa20_and_rtg18_take_the_hollowed_path_with_the_same_findings(
     for name, text in texts.items():
         (tmp_path / name).write_text(text)
         expected[name] = _findings(tmp_path / name)
-    monkeypatch.setattr(reading, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(rows, "CHUNK", 8192)
     for name in texts:
         assert _findings(tmp_path / name) == expected[name]
@@ -139,29 +140,30 @@ def test_a_mapped_file_without_big_lists_is_decoded_whole_with_the_same_findings
     # many objects whose lists are all below HOLLOW_AT: nothing to leave out
     path = tmp_path / "many.rtg"
     text, expected = _variant_and_findings(path, monkeypatch, name, objects=40)
-    monkeypatch.setattr(reading, "MAP_AT", 1)
+    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
+        data = file_bytes.load(handle, path.stat().st_size)
     decoded = reading.decode(data, str(path))
-    assert decoded.source is not None and not decoded.source.hollows
+    assert decoded.source is not None and not decoded.source.elided
     if name != "no_final_newline":  # that one is decoded the ordinary way, which adds the newline
-        assert reading.hollowed(data, str(path)) is not None
+        assert reading.elided_text(data, str(path)) is not None
         assert decoded.source.text == text
     assert _findings(path) == expected
 
 
 def _read(path: Path) -> tuple[object, ...]:
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
+        data = file_bytes.load(handle, path.stat().st_size)
     decoded = reading.decode(data, str(path))
     source = decoded.source
     issues = [(issue.code, issue.finding.span) for issue in decoded.issues]
     if source is None:
         return None, issues
-    lines = source.text.count("\n") + sum(hollow.hidden for hollow in source.hollows)
+    elided = source.elided.lists if source.elided is not None else ()
+    lines = source.text.count("\n") + sum(one.hidden_lines for one in elided)
     # every line as read back through the checkpoints (one more: past the end)
-    return source.text, source.hollows, [source.line_text(k) for k in range(1, lines + 2)], issues
+    return source.text, elided, [source.line_text(k) for k in range(1, lines + 2)], issues
 
 
 @pytest.mark.parametrize("name", ["clean", "findings", "stray_tag", "crlf", "mixed", "control"])
@@ -309,7 +311,7 @@ def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresh
     from rtglint.reading.dialect import Dialect, Profile
 
     text = generate.maya(500)
-    source = reading.decode(text.encode(), "x.rtg", hollow_at=64).source
+    source = reading.decode(text.encode(), "x.rtg", elide_lists_from=64).source
     assert source is not None
     doc = parse_document(source, Dialect.RTG20, Profile.MAYA)
     obj = doc.objects[0]
@@ -496,12 +498,12 @@ def test_many_tag_lines_go_the_ordinary_way(tmp_path: Path, monkeypatch: pytest.
     path = tmp_path / "tags.rtg"
     path.write_bytes(b"HEADER_TITLE x\n" + b"A\n" * 20000 + b"OBJECT_START o\nVERTEX\n" + b"  1 2 3\n" * 3000)
     expected = _findings(path)
-    monkeypatch.setattr(reading, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "HOLLOW_AT", 64)
+    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
     with open(path, "rb") as handle:
-        source = reading.decode(reading.load(handle, path.stat().st_size), str(path)).source
-    assert source is not None and len(source.hollows) == 1
+        source = reading.decode(file_bytes.load(handle, path.stat().st_size), str(path)).source
+    assert source is not None and len(source.elided) == 1
     assert _findings(path) == expected
 
 
@@ -705,7 +707,7 @@ def _tables(path: Path) -> list[tuple[str, object]]:
     from rtglint.reading.dialect import sniff_dialect, sniff_profile
 
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
+        data = file_bytes.load(handle, path.stat().st_size)
     source = reading.decode(data, str(path)).source
     assert source is not None
     dialect = sniff_dialect(source.text)
@@ -772,35 +774,33 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
 RowTableFields = ("values", "widths", "has_counter", "counters", "lines", "valid")
 
 
-def test_scattered_reads_of_a_map_release_the_folios_around_them(
+def test_scattered_reads_of_a_map_drop_the_folios_around_them(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # The kernel maps a large folio of the page cache whole (up to 2 MiB) at one touch, so
     # every scattered read of a memory map gives back what lies around it too: the text
     # between the lists, each list's first row, and a line found from the checkpoints.
-    from rtglint.reading import source as source_module
-
     text = generate.maya(30000, objects=60).replace("\r\n", "\n")  # 7 MB: more than 2 x 2 MiB
     path = tmp_path / "many.rtg"
     path.write_bytes(text.encode())
-    monkeypatch.setattr(reading, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "HOLLOW_AT", 4096)
-    releases = _calls(monkeypatch, source_module, "release")
+    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 4096)
+    drops = _calls(monkeypatch, file_bytes, "drop_pages")
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
-    hollowed = reading.decode(data, str(path)).source
-    assert hollowed is not None and len(hollowed.hollows) > 30
+        data = file_bytes.load(handle, path.stat().st_size)
+    source = reading.decode(data, str(path)).source
+    assert source is not None and source.elided is not None and len(source.elided) > 30
 
-    def covered(start: int, end: int) -> bool:  # by a release of its own, not of the whole file
+    def covered(start: int, end: int) -> bool:  # by a drop of its own, not of the whole file
         return any(a <= max(0, start - (1 << 21)) and min(len(text), end + (1 << 21)) <= b  # type: ignore[operator]
-                   for (_, a, b), _ in releases if (a, b) != (0, len(text)))
+                   for (_, a, b), _ in drops if (a, b) != (0, len(text)))
 
     at = 0
-    for hollow in hollowed.hollows:  # the text kept between two hollows, read from the map
-        assert covered(at, hollow.file_start), (at, hollow.file_start)
-        at = hollow.file_end
-    releases.clear()
+    for elided in source.elided:  # the text kept between two elided lists, read from the map
+        assert covered(at, elided.file_start), (at, elided.file_start)
+        at = elided.file_end
+    drops.clear()
     offset = text.index("POLYGON", len(text) // 2)
-    line = hollowed.file_line_at(offset)
+    line = source.elided.file_line_at(offset)
     assert line == text.count("\n", 0, offset) + 1
     assert covered(offset, offset)
 
@@ -813,9 +813,9 @@ def test_a_group_no_polygon_writes_stays_one_value_when_chunks_are_merged(
     path = tmp_path / "pa.rtg"
     path.write_text(generate.pa20(3000))  # v groups only, in many chunks
     with open(path, "rb") as handle:
-        data = reading.load(handle, path.stat().st_size)
+        data = file_bytes.load(handle, path.stat().st_size)
     source = reading.decode(data, str(path)).source
-    assert source is not None and source.hollows
+    assert source is not None and source.elided
     polygons = parse_document(source, Dialect.RTG20, None).objects[0].polygon.rows
     assert len(polygons) == 3000
     for letter in "nt":

@@ -545,7 +545,7 @@ def test_rules_and_explain_say_which_rules_are_fixable() -> None:
 
 # --- big files ------------------------------------------------------------------------------------
 def test_a_big_file_is_fixed_with_a_few_edits(tmp_path: Path) -> None:
-    """A 12 MB file (decoded hollowed): the counter fix is one edit, written into the bytes
+    """A 12 MB file (decoded elided): the counter fix is one edit, written into the bytes
     without splitting them into lines, and the diff reads only the lines around it."""
     rows = 400_000
     head = (PREAMBLE18 + f"OBJECT_START big v{rows + 1} p1\nVERTEX world\n").encode()

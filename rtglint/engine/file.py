@@ -19,10 +19,11 @@ from typing import TYPE_CHECKING
 
 from rtglint.config.options import STDIN_PATH, LintOptions
 from rtglint.reading.companions import FolderResources
-from rtglint.reading.decode import decode, load
+from rtglint.reading.decode import decode
 from rtglint.reading.dialect import Dialect, Profile, sniff_dialect, sniff_profile
+from rtglint.reading.file_bytes import Buffer, load, read_range
 from rtglint.reading.findings import Finding, Issue
-from rtglint.reading.source import Buffer, SourceText, Span, read_range
+from rtglint.reading.source import SourceText, Span
 from rtglint.results.diagnostics import Diagnostic, FileResult
 from rtglint.rules.registry import Resources, Rule, RuleContext, checks_for, get
 from rtglint.support import forking
@@ -87,7 +88,7 @@ def lint_bytes(
     options: LintOptions | None = None,
     resources: Resources | None = None,
 ) -> FileResult:
-    """Lint one file's bytes (or its memory map: :func:`rtglint.reading.decode.load`). Never
+    """Lint one file's bytes (or its memory map: :func:`rtglint.reading.file_bytes.load`). Never
     raises for any input."""
     with collector_paused():
         return _lint_bytes(data, path, options, resources, exact=False)[0]

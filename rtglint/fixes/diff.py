@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 
 from rtglint.fixes.edits import line_starts
-from rtglint.reading.source import Buffer, read_range
+from rtglint.reading.file_bytes import Buffer, read_range
 
 CONTEXT = 3
 NO_NEWLINE = "\\ No newline at end of file\n"

@@ -20,8 +20,8 @@ from collections.abc import Sequence
 from dataclasses import field
 
 from rtglint.reading.decode import UTF8_BOM
+from rtglint.reading.file_bytes import Buffer, drop_pages, read_range
 from rtglint.reading.findings import Fix
-from rtglint.reading.source import Buffer, read_range, release
 from rtglint.support.records import record
 
 CHUNK = 1 << 22  # the bytes looked at at a time when lines are located
@@ -203,7 +203,7 @@ def apply_fixes(data: Buffer, fixes: Sequence[Fix]) -> Applied:
     pieces.append(view[position:])
     out = b"".join(pieces)
     del pieces, view  # (a memory map cannot close while a view of it is alive)
-    release(data, 0, len(data))  # a memory map's pages, all read, no longer count as ours
+    drop_pages(data, 0, len(data))  # a memory map's pages, all read, no longer count as ours
 
     def with_same(numbers: set[int]) -> tuple[int, ...]:
         """``numbers`` and the fixes that have the same edits as one of them."""

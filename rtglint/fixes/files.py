@@ -21,7 +21,7 @@ from rtglint.config.options import STDIN_PATH, LintOptions
 from rtglint.engine.file import TooLarge, read_limited, read_stdin
 from rtglint.fixes.passes import Fixed, fix_bytes, fixes_to_apply
 from rtglint.reading.companions import FolderResources
-from rtglint.reading.source import Buffer
+from rtglint.reading.file_bytes import Buffer
 from rtglint.results.diagnostics import Diagnostic, FileResult
 from rtglint.support.records import record
 

@@ -19,8 +19,8 @@ from dataclasses import replace
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import content_digest, lint_bytes
 from rtglint.fixes.edits import apply_fixes
+from rtglint.reading.file_bytes import Buffer
 from rtglint.reading.findings import Applicability, Fix
-from rtglint.reading.source import Buffer
 from rtglint.results.diagnostics import Diagnostic, FileResult
 from rtglint.rules.registry import Resources, Severity
 from rtglint.rules.selection import Selection

@@ -65,10 +65,10 @@ def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None
     With ``exact`` every row value is float64 (the Python API's precision); otherwise
     VERTEX and TEXCOORD values are float32 where the bulk decoders read them (the linter's)."""
     result = parse_text(source, dialect)
-    if source.hollows and result.issues:  # a hollowed text parses whole when anything is off
+    if source.elided is not None and result.issues:  # an elided text parses whole when anything is off
         return parse_document(source.whole(), dialect, profile, exact=exact)
     document = _Builder(source, dialect, profile, result, exact).build()
-    if not source.fully_read():  # rows left out of the text that no list decoded
+    if source.elided is not None and not source.elided.all_claimed():  # rows no list decoded
         return parse_document(source.whole(), dialect, profile, exact=exact)
     return document
 

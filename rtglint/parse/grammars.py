@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rtglint.reading.dialect import Dialect
+from rtglint.reading.elided import ElidedLists
 from rtglint.support.package_data import grammar_dir
 
 if TYPE_CHECKING:
@@ -67,6 +68,7 @@ def _root_lexer_without_rows(lark: Lark) -> None:
 # say where the rows are, so the builder slices one list at a time (rows_text()).
 _ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
 _ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
+_lines_left_out = ElidedLists.lines_left_out
 
 
 def rows_text(token: Token, text: str) -> str:
@@ -74,26 +76,11 @@ def rows_text(token: Token, text: str) -> str:
     return str(token) or text[token.start_pos or 0 : token.end_pos or 0]
 
 
-def _hidden_lines(text: str, start: int, end: int) -> int:
-    """The lines that the rows left out of a hollowed text (:mod:`rtglint.reading.source`) stand for
-    between ``start`` and ``end``: each is one line ``\\x00`` + count, a byte no text that
-    reaches the parser holds otherwise."""
-    hidden = 0
-    at = text.find("\x00", start, end)
-    while at >= 0:
-        newline = text.find("\n", at, end)
-        if newline < 0:
-            break
-        count = text[at + 1 : newline]
-        hidden += int(count) if count.isdigit() else 0
-        at = text.find("\x00", newline, end)
-    return hidden
-
-
 def rows_at(text: str, pos: int, limit: int) -> tuple[int, int, int] | None:
     """The rows of a list that start at ``pos``: where they end (at the next line that starts
-    with a tag, else at ``limit``), how many lines they take (those a hollowed text left out
-    included) and where the line after them starts; None when no rows start there."""
+    with a tag, else at ``limit``), how many lines they take (those an elided text left out
+    included: :mod:`rtglint.reading.elided`) and where the line after them starts; None when
+    no rows start there."""
     if not _ROWS_START.match(text, pos, limit):
         return None
     found = _ROWS_END.search(text, pos, limit)
@@ -101,7 +88,7 @@ def rows_at(text: str, pos: int, limit: int) -> tuple[int, int, int] | None:
     last_newline = text.rfind("\n", pos, end)
     if last_newline < 0:
         return None
-    return end, text.count("\n", pos, end) + _hidden_lines(text, pos, end), last_newline + 1
+    return end, text.count("\n", pos, end) + _lines_left_out(text, pos, end), last_newline + 1
 
 
 def _scan_rows_fast(lark: Lark) -> None:

@@ -4,13 +4,12 @@ RTG is line-oriented ASCII. The text is decoded as latin-1 so that every byte st
 character (columns stay byte columns, and nothing is lost); what is not ASCII is reported.
 
 A file of a megabyte or more, when it is plain ASCII with one kind of line end, is decoded
-*hollowed* (:func:`hollowed`): one pass over its bytes, 1 MiB at a time, checks them and
+*elided* (:func:`elided_text`): one pass over its bytes, 1 MiB at a time, checks them and
 finds its row lists, and the text the parser gets leaves out the inside of every big list
-(see :mod:`rtglint.reading.source`). A big file is read through a memory map (:func:`load`): then
-neither a ``bytes`` copy of the file nor a ``str`` of it is made (unless no list is big
-enough to leave out: then the ``str`` is the text), and what the pass has read is released
-again. A smaller one is read into ``bytes``, which a file cut short while it is read cannot
-turn into a fault (a memory map past the new end of a file raises SIGBUS).
+(:mod:`rtglint.reading.elided`). A big file is read through a memory map
+(:func:`rtglint.reading.file_bytes.load`): then neither a ``bytes`` copy of the file nor a
+``str`` of it is made (unless no list is big enough to leave out: then the ``str`` is the
+text), and the pages the pass has read are dropped again.
 """
 
 from __future__ import annotations
@@ -18,19 +17,11 @@ from __future__ import annotations
 import mmap
 import re
 from dataclasses import field
-from typing import TYPE_CHECKING, BinaryIO
+from typing import TYPE_CHECKING
 
+from rtglint.reading.file_bytes import Buffer, drop_pages, read_range
 from rtglint.reading.findings import Edit, Finding, Fix, Issue
-from rtglint.reading.source import (
-    CHECKPOINT,
-    Buffer,
-    Hollow,
-    SourceText,
-    Span,
-    read_range,
-    release,
-    release_around,
-)
+from rtglint.reading.source import SourceText, Span
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
@@ -69,33 +60,18 @@ def _escaped(raw: bytes) -> str:
     return "".join(f"\\x{b:02x}" for b in raw)
 
 
-MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped (a smaller one is read)
-HOLLOWED_AT = 1 << 20  # files from 1 MiB on are decoded hollowed where they allow
-HOLLOW_AT = 1 << 18  # a list's rows from 256 KiB on are left out of a hollowed text
+ELIDE_FILES_FROM = 1 << 20  # files from 1 MiB on are decoded elided where they allow
+ELIDE_LISTS_FROM = 1 << 18  # a list's rows from 256 KiB on are left out of an elided text
 PASS_CHUNK = 1 << 20  # the reading pass looks at 1 MiB at a time
-_LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
 _NOT_BLANK = re.compile(rb"[^ \t]")
-_FIRST_NOT_BLANK = re.compile(rb"[^ \t\r\n]")
-_OBJECT_START = re.compile(rb"^[ \t]*OBJECT_START\b", re.MULTILINE)
 
 
-def load(handle: BinaryIO, size: int) -> Buffer:
-    """The bytes of an open file: a read-only memory map from :data:`MAP_AT` bytes on (its
-    pages are the page cache's, and the decoders release them once read), else ``bytes``."""
-    if size >= MAP_AT:
-        try:
-            return mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_READ)
-        except (OSError, ValueError):
-            pass  # a file that cannot be mapped is read
-    return handle.read()
-
-
-def decode(data: Buffer, path: str, *, hollow_at: int | None = None) -> DecodedText:
+def decode(data: Buffer, path: str, *, elide_lists_from: int | None = None) -> DecodedText:
     """Decode ``data`` for parsing, reporting RTG002, RTG003 and RTG005 as issues. A memory
-    map, ``data`` of :data:`HOLLOWED_AT` bytes or more, or ``hollow_at`` (in tests) asks for
-    a hollowed text where the file allows one."""
-    if isinstance(data, mmap.mmap) or len(data) >= HOLLOWED_AT or hollow_at is not None:
-        decoded = hollowed(data, path, hollow_at or HOLLOW_AT)
+    map, ``data`` of :data:`ELIDE_FILES_FROM` bytes or more, or ``elide_lists_from`` (in
+    tests) asks for an elided text where the file allows one."""
+    if isinstance(data, mmap.mmap) or len(data) >= ELIDE_FILES_FROM or elide_lists_from is not None:
+        decoded = elided_text(data, path, elide_lists_from or ELIDE_LISTS_FROM)
         if decoded is not None:
             return decoded
         data = data[:]  # anything unusual goes the ordinary way
@@ -220,14 +196,16 @@ def _line_end_fix(data: bytes, wanted: bytes) -> Fix:
     return Fix.safe(f"end every line with {_LINE_END_NAMES[wanted]}", edits)
 
 
-def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText | None:
-    """The hollowed text of ``data`` (its whole text where no list is worth leaving out),
-    or None when the file is not plain ASCII ending in a newline with LF or CRLF line ends
+def elided_text(data: Buffer, path: str, elide_lists_from: int = ELIDE_LISTS_FROM) -> DecodedText | None:
+    """The elided text of ``data`` (its whole text where no list is worth leaving out), or
+    None when the file is not plain ASCII ending in a newline with LF or CRLF line ends
     only: such a file is decoded the ordinary way, which reports what is unusual about it."""
     size = len(data)
     if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
         return None
     import numpy as np  # big files only: a small run never imports it here
+
+    from rtglint.reading.elided import ElidedLists, rows_to_elide
 
     passes = _passes(data, size)
     if passes is None:
@@ -237,44 +215,29 @@ def hollowed(data: Buffer, path: str, hollow_at: int = HOLLOW_AT) -> DecodedText
     crlf = sum(part.crlf for part in passes)
     if carriage_returns and (carriage_returns != crlf or crlf != line - 1):
         return None  # bare CR or mixed line ends: RTG005 the ordinary way
-    # Lines that start with an upper-case letter (tags) and are followed by hollow_at bytes
-    # or more before the next such line: (offset, line number, next offset, its line number).
+    # Lines that start with an upper-case letter (tags) and are followed by elide_lists_from
+    # bytes or more before the next such line: (offset, line number, next offset, its line).
     tags = np.concatenate([part.tags for part in passes])
-    big = np.flatnonzero(tags[1:, 0] - tags[:-1, 0] >= hollow_at)
+    big = np.flatnonzero(tags[1:, 0] - tags[:-1, 0] >= elide_lists_from)
     gaps = [np.concatenate((tags[big], tags[big + 1]), axis=1)]
-    if tags.shape[0] and size - int(tags[-1, 0]) >= hollow_at:  # the last tag's list runs to the end
+    if tags.shape[0] and size - int(tags[-1, 0]) >= elide_lists_from:  # the last tag's list runs to the end
         gaps.append(np.array([[tags[-1, 0], tags[-1, 1], size, line]], dtype=np.int64))
-    hollows = _hollows(data, np.concatenate(gaps), hollow_at)
-    if not hollows:
+    rows = rows_to_elide(data, np.concatenate(gaps), elide_lists_from)
+    if not rows:
         # No list worth leaving out (a file of many small objects): the whole text, which
         # the pass has found plain, with one kind of line end and a last newline: what the
         # ordinary way would decode, without its second look at every byte.
         text = str(data, "latin-1")
-        release(data, 0, size)
+        drop_pages(data, 0, size)
         return DecodedText(SourceText(text, path), [])
-    pieces: list[str] = []
-    records: list[Hollow] = []
-    at = text_at = 0
-    for start, end, lines in hollows:
-        pieces.append(data[at:start].decode("latin-1"))
-        release_around(data, at, start)  # (the pieces are scattered: their pages would pile up)
-        text_at += start - at
-        stand_in = f"\x00{lines - 1}\n"
-        pieces.append(stand_in)
-        records.append(Hollow(text_at, text_at + len(stand_in), start, end, lines - 1))
-        text_at += len(stand_in)
-        at = end
-    pieces.append(data[at:size].decode("latin-1"))
-    release(data, 0, size)
-    source = SourceText("".join(pieces), path, data=data, hollows=records,
-                        checkpoints=[(part.first_line, part.checkpoints) for part in passes])
-    return DecodedText(source, [])
+    text, elided = ElidedLists.elide(data, rows, [(part.first_line, part.checkpoints) for part in passes])
+    return DecodedText(SourceText(text, path, elided=elided), [])
 
 
 @record(frozen=False)
 class _Pass:
     """What the reading pass found in a range of a file's bytes that starts a line: the tag
-    lines (offset and line number of each), the start of every :data:`CHECKPOINT`-th line
+    lines (offset and line number of each), the start of every ``CHECKPOINT``-th line
     of the file, the CRs, the CRs followed by LF, and the newlines."""
 
     tags: np.ndarray
@@ -320,6 +283,8 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
     """The reading pass over ``data[start:stop]`` (line ``line`` starts at ``start``; the
     range ends with a newline), :data:`PASS_CHUNK` bytes at a time."""
     import numpy as np
+
+    from rtglint.reading.elided import CHECKPOINT
 
     tags: list[np.ndarray] = [np.zeros((0, 2), dtype=np.int64)]
     checkpoints: list[np.ndarray] = []
@@ -371,29 +336,3 @@ def _upper_first(raw: bytes, array: np.ndarray, starts: np.ndarray) -> np.ndarra
         found = _NOT_BLANK.search(raw, int(at[k]))
         first[k] = raw[found.start()] if found else 10
     return (first >= 65) & (first <= 90)
-
-
-def _hollows(data: Buffer, gaps: np.ndarray, hollow_at: int) -> list[tuple[int, int, int]]:
-    """(start, end, newlines) of the rows to leave out: from the second row of each list
-    (after the first OBJECT_START) up to the next line that starts with a tag. ``gaps``
-    holds the tag lines followed by ``hollow_at`` bytes or more (offset, line number, and
-    the next tag line's): a file of many tag lines costs no loop over them."""
-    first_object = _OBJECT_START.search(data)
-    if first_object is None:
-        return []
-    out: list[tuple[int, int, int]] = []
-    for start, number, stop, stop_line in gaps[gaps[:, 0] >= first_object.start()].tolist():
-        line_end = data.find(b"\n", start) + 1
-        words = data[start:min(line_end, start + 256)].split()
-        if not words or words[0] not in _LIST_TAGS or stop - line_end < hollow_at:
-            continue
-        first_row = _FIRST_NOT_BLANK.search(data, line_end, stop)
-        if first_row is None:
-            continue
-        second = data.find(b"\n", first_row.start(), stop) + 1
-        if second <= 0 or stop - second < hollow_at:
-            continue
-        second_line = number + data[start:second].count(b"\n")
-        release_around(data, start, second)  # (a file of many lists: many scattered reads)
-        out.append((second, stop, stop_line - second_line))
-    return out

@@ -3,23 +3,15 @@
 Everything downstream points into a :class:`SourceText` with 1-based lines and columns.
 Line starts are indexed lazily: a clean file never pays for the index.
 
-A large file may come *hollowed* (:func:`rtglint.reading.decode`): ``text`` is then the file
-with the inside of each big row list replaced by one line, ``\\x00`` and the number of the
-other lines it stands for (``\\x00123455``), so the parser, which never looks inside a list,
-reads a few kilobytes instead of the whole file. The lexer counts those lines
-(:mod:`rtglint.parse.grammars`), so every token keeps its line. The rows themselves are read
-from the file's bytes (``data``, usually a memory map) when a list is decoded, a chunk at a
-time, and :meth:`SourceText.line_text` reads every line from the bytes too.
+A big file's text may be *elided* (:mod:`rtglint.reading.elided`): the rows of its big lists
+left out, a stand-in line each. Its lines and positions are those of the file all the same
+(the text's :class:`~rtglint.reading.elided.ElidedLists` counts what it left out), and
+:meth:`SourceText.line_text` reads every line from the file's bytes.
 """
 
 from __future__ import annotations
 
-import bisect
-import mmap
 import re
-import sys
-from collections.abc import Callable, Sequence
-from functools import cache
 from typing import TYPE_CHECKING
 
 from rtglint.support.records import record
@@ -27,12 +19,11 @@ from rtglint.support.records import record
 if TYPE_CHECKING:
     import numpy as np
 
+    from rtglint.reading.elided import ElidedLists
+    from rtglint.reading.file_bytes import Buffer
+
 _TOKEN = re.compile(r"[^ \t\r\n]+")
 _NEAR = 256  # lines up to here are found by scanning, without building the line index
-CHECKPOINT = 64  # a hollowed file indexes the start of every 64th line
-_PAGE = mmap.PAGESIZE
-
-Buffer = bytes | mmap.mmap
 
 
 @record
@@ -49,173 +40,27 @@ class Span:
         return cls(line, column, line, column + max(width, 0))
 
 
-@record
-class Hollow:
-    """Rows left out of a hollowed text: file bytes ``[file_start, file_end)`` stand at
-    ``[text_start, text_end)`` of the text, one line that stands for ``hidden`` more."""
-
-    text_start: int
-    text_end: int
-    file_start: int
-    file_end: int
-    hidden: int
-
-
-_AROUND = 1 << 21  # the kernel maps up to a 2 MiB folio of the page cache at one touch
-
-
-def release(data: Buffer, start: int, end: int) -> None:
-    """Let the kernel drop the pages of ``data[start:end]`` from this process (a memory
-    map's pages are read from the page cache again if touched): what has been decoded no
-    longer counts in the resident size."""
-    if isinstance(data, mmap.mmap) and hasattr(mmap, "MADV_DONTNEED") and end > start:
-        first = start - start % _PAGE
-        try:
-            data.madvise(mmap.MADV_DONTNEED, first, end - first)
-        except (OSError, ValueError):  # pragma: no cover - a platform without it
-            pass
-
-
-def release_around(data: Buffer, start: int, end: int) -> None:
-    """:func:`release` of ``data[start:end]`` and of what the kernel mapped around it at a
-    touch there: a large folio of the page cache is mapped whole (up to :data:`_AROUND`
-    bytes). For the scattered reads a memory map's pages would otherwise pile up from."""
-    release(data, max(0, start - _AROUND), min(len(data), end + _AROUND))
-
-
-@cache
-def _malloc_trim() -> Callable[[int], int] | None:
-    if not sys.platform.startswith("linux"):
-        return None
-    try:
-        import ctypes
-
-        return ctypes.CDLL("libc.so.6").malloc_trim  # type: ignore[no-any-return]
-    except (OSError, AttributeError):  # not glibc
-        return None
-
-
-def give_back() -> None:
-    """Return the heap's free memory to the system (glibc keeps what the temporaries of a
-    big decode freed, and it would count in the resident size for the rest of the run).
-    Not after every list: the next list's temporaries would take the pages back, a page
-    fault each (a file of many mid-size lists ran a quarter slower)."""
-    trim = _malloc_trim()
-    if trim is not None:
-        trim(0)
-
-
-def count_byte(raw: bytes, byte: int) -> int:
-    """How many times ``byte`` occurs in ``raw`` (a compare and a count with numpy: faster
-    than ``bytes.count`` where the byte is frequent, as newlines are)."""
-    import numpy as np
-
-    return int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == byte))
-
-
-def read_range(data: Buffer, start: int, end: int) -> bytes:
-    """A copy of ``data[start:end]``, releasing the pages it came from."""
-    chunk = data[start:end]
-    release(data, start, end)
-    return chunk
-
-
 class SourceText:
     """The decoded text of a file (latin-1, so every byte maps to one character)."""
 
-    __slots__ = ("text", "path", "_starts", "data", "hollows", "_checkpoints", "_claimed",
-                 "_hollow_starts", "_hollow_ends", "_shift", "_hidden")
+    __slots__ = ("text", "path", "_starts", "elided")
 
-    def __init__(self, text: str, path: str = "<string>", *, data: Buffer | None = None,
-                 hollows: Sequence[Hollow] = (),
-                 checkpoints: Sequence[tuple[int, np.ndarray]] = ()) -> None:
+    def __init__(self, text: str, path: str = "<string>", *, elided: ElidedLists | None = None) -> None:
         self.text = text
         self.path = path
         self._starts: np.ndarray | None = None
-        self.data = data if hollows else None
-        self.hollows = tuple(hollows)
-        # the start of every CHECKPOINT-th line, in runs: (the number of a run's first line,
-        # the offsets of that line and of every CHECKPOINT-th line after it)
-        self._checkpoints = tuple(checkpoints)
-        self._claimed: set[int] = set()
-        self._hollow_starts = [h.text_start for h in self.hollows]
-        self._hollow_ends = [h.text_end for h in self.hollows]
-        shift = hidden = 0
-        self._shift = [0]  # file offset - text offset after each hollow
-        self._hidden = [0]  # lines hidden before the end of each hollow
-        for hollow in self.hollows:
-            shift += (hollow.file_end - hollow.file_start) - (hollow.text_end - hollow.text_start)
-            hidden += hollow.hidden
-            self._shift.append(shift)
-            self._hidden.append(hidden)
+        self.elided = elided if elided else None  # the lists left out of ``text``, if any
 
-    # -- hollowed text --------------------------------------------------------------------
-    def file_range(self, start: int, end: int) -> tuple[int, int] | None:
-        """The file offsets of text ``[start, end)`` when hollows lie inside it (each then
-        counts as read), else None. A hollow only partly inside is never mapped."""
-        if not self.hollows:
-            return None
-        first = bisect.bisect_left(self._hollow_starts, start)
-        last = bisect.bisect_left(self._hollow_starts, end)
-        if first == last:
-            return None
-        if self.hollows[last - 1].text_end > end or (
-                first > 0 and self.hollows[first - 1].text_end > start):
-            return None
-        self._claimed.update(range(first, last))
-        return start + self._shift[first], end + self._shift[last]
-
-    def fully_read(self) -> bool:
-        """Whether every hollow was decoded as the rows of a list."""
-        return len(self._claimed) == len(self.hollows)
+    @property
+    def data(self) -> Buffer | None:
+        """The file's bytes behind an elided text (None: ``text`` is the whole file)."""
+        return self.elided.data if self.elided is not None else None
 
     def whole(self) -> SourceText:
-        """The same file, not hollowed (for a parse that needs the whole text)."""
-        if not self.hollows or self.data is None:
+        """The same file, nothing left out (for a parse that needs the whole text)."""
+        if self.elided is None:
             return self
-        import codecs
-
-        text, _ = codecs.latin_1_decode(self.data)
-        return SourceText(text, self.path)
-
-    def file_line_at(self, offset: int) -> int | None:
-        """The number of the line of a hollowed file that starts at byte ``offset`` of the
-        file (a checkpoint and at most ``CHECKPOINT - 1`` lines after it), or None where no
-        checkpoint says (not a hollowed file)."""
-        if self.data is None or not self._checkpoints:
-            return None
-        import numpy as np
-
-        for first, offsets in reversed(self._checkpoints):
-            if offsets.size and int(offsets[0]) <= offset:
-                index = int(np.searchsorted(offsets, offset, side="right")) - 1
-                start = int(offsets[index])
-                line = first + index * CHECKPOINT + self.data[start:offset].count(b"\n")
-                release_around(self.data, start, offset)
-                return line
-        return None
-
-    def _file_line(self, line: int) -> str:
-        assert self.data is not None
-        run = bisect.bisect_right([first for first, _ in self._checkpoints], line) - 1
-        if run < 0:
-            return ""
-        first, offsets = self._checkpoints[run]
-        index = (line - first) // CHECKPOINT
-        if not 0 <= index < len(offsets):
-            return ""
-        data = self.data
-        start = int(offsets[index])
-        for _ in range((line - first) % CHECKPOINT):
-            start = data.find(b"\n", start) + 1
-            if start <= 0 or start >= len(data):
-                return ""
-        end = data.find(b"\n", start)
-        if end < 0:
-            end = len(data)
-        text = data[start:end].decode("latin-1").rstrip("\r")
-        release_around(data, int(offsets[index]), end)  # the file's pages never pile up
-        return text
+        return SourceText(self.elided.whole_text(), self.path)
 
     # -- line index -----------------------------------------------------------------------
     def _line_starts(self) -> np.ndarray:
@@ -249,12 +94,12 @@ class SourceText:
             count = count if self.text.endswith("\n") else count + 1
         else:
             count = len(self._line_starts())
-        return max(1, count + self._hidden[-1])
+        return max(1, count + (self.elided.hidden_lines if self.elided is not None else 0))
 
     def line_text(self, line: int) -> str:
         """The text of 1-based ``line`` without its line end ('' outside the file)."""
-        if self.hollows:
-            return self._file_line(line)
+        if self.elided is not None:
+            return self.elided.line_text(line)
         if self._starts is None and 1 <= line <= _NEAR:
             start = self._near_line_start(line)  # no index for a line near the top
             if start < 0:
@@ -275,7 +120,7 @@ class SourceText:
 
         starts = self._line_starts()
         index = int(np.searchsorted(starts, offset, side="right")) - 1
-        hidden = self._hidden[bisect.bisect_right(self._hollow_ends, offset)] if self.hollows else 0
+        hidden = self.elided.lines_before(offset) if self.elided is not None else 0
         return index + hidden + 1, offset - int(starts[index]) + 1
 
     def last_line(self) -> int:

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, TypeVar
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import internal_error, lint_document, with_baseline_and_limits
 from rtglint.reading.companions import FolderResources
-from rtglint.reading.source import give_back
+from rtglint.reading.file_bytes import trim_heap
 from rtglint.results.diagnostics import FileResult
 from rtglint.server.documents import OpenDocument
 from rtglint.server.positions import UTF16, LineMap
@@ -89,7 +89,7 @@ def _analysed(buffer: OpenDocument, settings: ServerSettings, encoding: str) -> 
     resources = FolderResources(Path(buffer.path).parent) if buffer.path else None
     path = buffer.path or buffer.uri
     linted, document = lint_document(buffer.data, path, resolved.options, resources, exact=False)
-    give_back()  # the lint's temporaries: a long-lived process would keep their heap
+    trim_heap()  # the lint's temporaries: a long-lived process would keep their heap
     return Analysis(buffer, resolved.options, linted, with_baseline_and_limits(linted, resolved.options),
                     document, LineMap(buffer.data, encoding), resolved.problem, resolved.excluded)
 

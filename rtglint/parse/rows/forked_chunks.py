@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-from rtglint.reading.source import Buffer, count_byte, read_range
+from rtglint.reading.file_bytes import Buffer, count_byte, read_range
 from rtglint.support import forking
 
 SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes

@@ -50,7 +50,7 @@ class Deferred:
 
 
 def size_of(pieces: Sequence[RowPiece], check: RowCheck) -> int:
-    """The bytes of a list's rows in the file (a hollowed text holds a stand-in for them)."""
+    """The bytes of a list's rows in the file (an elided text holds a stand-in for them)."""
     return sum(piece.stop - piece.start for piece in from_file(pieces, check.source))
 
 

@@ -25,16 +25,9 @@ from rtglint.parse import messages
 from rtglint.parse.rows import bulk
 from rtglint.parse.rows import forked_chunks as split
 from rtglint.reading.dialect import Dialect
+from rtglint.reading.file_bytes import Buffer, count_byte, drop_pages, read_range, trim_heap
 from rtglint.reading.findings import Finding, Issue
-from rtglint.reading.source import (
-    Buffer,
-    SourceText,
-    Span,
-    count_byte,
-    give_back,
-    read_range,
-    release,
-)
+from rtglint.reading.source import SourceText, Span
 from rtglint.support import forking
 from rtglint.support.records import record
 
@@ -90,18 +83,19 @@ def _small(piece: RowPiece) -> bool:
 
 
 def from_file(pieces: Sequence[RowPiece], source: SourceText) -> list[RowPiece]:
-    """The pieces, with those that stand for rows left out of a hollowed text
-    (:mod:`rtglint.reading.source`) turned into ranges of the file's bytes."""
-    if not source.hollows:
+    """The pieces, with those that stand for rows left out of an elided text
+    (:mod:`rtglint.reading.elided`) turned into ranges of the file's bytes (claimed)."""
+    elided = source.elided
+    if elided is None:
         return list(pieces)
     out = []
     for piece in pieces:
         found = None if piece.bad or piece.data is not None or piece.text is not source.text \
-            else source.file_range(piece.start, piece.stop)
+            else elided.claim(piece.start, piece.stop)
         if found is None:
             out.append(piece)
         else:
-            out.append(RowPiece("", piece.line, False, found[0], found[1], source.data))
+            out.append(RowPiece("", piece.line, False, found[0], found[1], elided.data))
     return out
 
 
@@ -156,7 +150,7 @@ def _chunk_bounds(data: Buffer, piece: RowPiece) -> list[tuple[int, int]]:
     bounds = split.bounds(data, piece.start, piece.stop, CHUNK)
     # finding the bounds mapped a page (a whole folio of the page cache) at each: the child's
     # chunks would stay mapped here, in the resident size, as this process never reads them
-    release(data, piece.start, piece.stop)
+    drop_pages(data, piece.start, piece.stop)
     return bounds
 
 
@@ -284,7 +278,7 @@ def decode_rows(
     del first
     table = RowTable(**{name: column.result() for name, column in columns.items()})
     if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
-        give_back()
+        trim_heap()
     return table
 
 
@@ -300,7 +294,7 @@ def _plain_rows(table: RowTable, width: int, dtype: type[np.floating]) -> bool:
 def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
                    fast: Callable[[RowPiece], RowTable | None], counters_on: bool, check: RowCheck
                    ) -> RowTable | None:
-    """A big list of a hollowed file decoded by two processes straight into its table: the
+    """A big list of an elided file decoded by two processes straight into its table: the
     checkpoints of the reading pass give the line each chunk starts on, so, where every
     line is a row (blank lines only after the last), each chunk's rows have their place
     in one array in shared memory before any chunk is decoded, and each process writes the
@@ -312,10 +306,12 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
     size = piece.stop - piece.start
     if data is None or piece.end < 0 or size < split.SPLIT_AT or not forking.usable():
         return None
-    source = check.source
+    elided = check.source.elided
+    if elided is None:
+        return None
     bounds = _chunk_bounds(data, piece)
-    starts = [source.file_line_at(start) for start, _ in bounds]
-    last = source.file_line_at(piece.stop)
+    starts = [elided.file_line_at(start) for start, _ in bounds]
+    last = elided.file_line_at(piece.stop)
     if last is None or any(line is None for line in starts) or starts[0] != piece.line:
         return None  # (the last: never expected, the checkpoints and the parser agree)
     firsts = [int(line) - piece.line for line in starts]  # type: ignore[arg-type]
@@ -362,7 +358,7 @@ def _placed_in_two(piece: RowPiece, width: int, dtype: type[np.floating],
                 part = _plain_table(values[firsts[k] : firsts[k] + part], _consecutive_lines(piece.line + firsts[k], part))
             _add_columns(columns, part, len(bounds) / (k + 1))
         table = RowTable(**{name: column.result() for name, column in columns.items()})
-    give_back()
+    trim_heap()
     return table
 
 

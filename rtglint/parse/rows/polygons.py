@@ -44,7 +44,8 @@ from rtglint.parse.rows.numeric import (
     from_file,
 )
 from rtglint.reading.dialect import Dialect
-from rtglint.reading.source import SourceText, give_back
+from rtglint.reading.file_bytes import trim_heap
+from rtglint.reading.source import SourceText
 from rtglint.support.records import record
 
 _TAGS = frozenset(("v", "n", "t", "N", "T", "C", "RGB"))
@@ -182,7 +183,7 @@ def decode_polygons(
     del first
     polygons = merged.result()
     if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
-        give_back()
+        trim_heap()
     return polygons
 
 

@@ -35,6 +35,7 @@ from rtglint.parse.rows.numeric import (
 )
 from rtglint.parse.rows.polygons import _decode_polygon_block, decode_polygons
 from rtglint.reading.dialect import Dialect
+from rtglint.reading.elided import ElidedLists
 from rtglint.support.records import record
 
 Table = RowTable | PolygonList
@@ -73,12 +74,12 @@ class _Kind:
 
 def gatherable(pieces: Sequence[RowPiece]) -> bool:
     """A list of one rows token, small enough that decoding it alone costs mostly set-up
-    (and not the stand-in of a big list left out of a hollowed text: ``\x00``)."""
+    (and not the stand-in of a big list left out of an elided text)."""
     if len(pieces) != 1:
         return False
     piece = pieces[0]
     return (not piece.bad and piece.stop - piece.start < GATHER_BELOW
-            and piece.text.find("\x00", piece.start, piece.stop) < 0)
+            and not ElidedLists.stands_in(piece.text, piece.start, piece.stop))
 
 
 def _groups(lists: list[Pending]) -> list[list[Pending]]:

@@ -1,0 +1,91 @@
+"""A file's bytes in memory, and the memory a big file's decoding gives back.
+
+A big file is read through a memory map (:func:`load`): its pages are the page cache's, and
+every range the reader and the decoders have read is copied out with :func:`read_range`,
+which lets the kernel drop the range's pages from this process again (:func:`drop_pages`),
+so a 100 MB file never counts whole in the resident size. :func:`trim_heap` returns to the
+system what the temporaries of a big decode freed.
+"""
+
+from __future__ import annotations
+
+import mmap
+import sys
+from collections.abc import Callable
+from functools import cache
+from typing import BinaryIO
+
+Buffer = bytes | mmap.mmap
+
+MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped (a smaller one is read)
+_PAGE = mmap.PAGESIZE
+_AROUND = 1 << 21  # the kernel maps up to a 2 MiB folio of the page cache at one touch
+
+
+def load(handle: BinaryIO, size: int) -> Buffer:
+    """The bytes of an open file: a read-only memory map from :data:`MAP_AT` bytes on (its
+    pages are the page cache's, and the decoders drop them once read), else ``bytes``. A
+    smaller file is read into ``bytes``, which a file cut short while it is read cannot turn
+    into a fault (a memory map past the new end of a file raises SIGBUS)."""
+    if size >= MAP_AT:
+        try:
+            return mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_READ)
+        except (OSError, ValueError):
+            pass  # a file that cannot be mapped is read
+    return handle.read()
+
+
+def drop_pages(data: Buffer, start: int, end: int) -> None:
+    """Let the kernel drop the pages of a memory map's ``data[start:end]`` from this process
+    (they are read from the page cache again if touched): what has been read no longer
+    counts in the resident size. Nothing for ``bytes``."""
+    if isinstance(data, mmap.mmap) and hasattr(mmap, "MADV_DONTNEED") and end > start:
+        first = start - start % _PAGE
+        try:
+            data.madvise(mmap.MADV_DONTNEED, first, end - first)
+        except (OSError, ValueError):  # pragma: no cover - a platform without it
+            pass
+
+
+def drop_pages_around(data: Buffer, start: int, end: int) -> None:
+    """:func:`drop_pages` of ``data[start:end]`` and of what the kernel mapped around it at a
+    touch there: a large folio of the page cache is mapped whole (up to :data:`_AROUND`
+    bytes). For the scattered reads a memory map's pages would otherwise pile up from."""
+    drop_pages(data, max(0, start - _AROUND), min(len(data), end + _AROUND))
+
+
+def read_range(data: Buffer, start: int, end: int) -> bytes:
+    """A copy of ``data[start:end]``, dropping the pages it came from."""
+    chunk = data[start:end]
+    drop_pages(data, start, end)
+    return chunk
+
+
+def count_byte(raw: bytes, byte: int) -> int:
+    """How many times ``byte`` occurs in ``raw`` (a compare and a count with numpy: faster
+    than ``bytes.count`` where the byte is frequent, as newlines are)."""
+    import numpy as np
+
+    return int(np.count_nonzero(np.frombuffer(raw, dtype=np.uint8) == byte))
+
+
+@cache
+def _malloc_trim() -> Callable[[int], int] | None:
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        import ctypes
+
+        return ctypes.CDLL("libc.so.6").malloc_trim  # type: ignore[no-any-return]
+    except (OSError, AttributeError):  # not glibc
+        return None
+
+
+def trim_heap() -> None:
+    """Return the heap's free memory to the system (glibc keeps what the temporaries of a
+    big decode freed, and it would count in the resident size for the rest of the run).
+    Not after every list: the next list's temporaries would take the pages back, a page
+    fault each (a file of many mid-size lists ran a quarter slower)."""
+    trim = _malloc_trim()
+    if trim is not None:
+        trim(0)
