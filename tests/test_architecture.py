@@ -170,3 +170,131 @@ def test_docs_rules_md_is_fresh() -> None:
     assert committed == render_markdown(), (
         "docs/rules.md is stale: run `python -m rtglint.rules.catalog docs/rules.md`"
     )
+
+
+# -- Lark's internals are reached from one module: rtglint/parse/lark_hooks.py -----------------
+LARK_HOOKS = PACKAGE / "parse" / "lark_hooks.py"
+# Lark's public face: the classes rtglint builds, reads or subclasses and the exceptions;
+# the interactive parser an error carries is public through its documented methods.
+LARK_PUBLIC = ("Lark", "Token", "Tree", "Transformer", "Visitor", "v_args", "Discard", "exceptions")
+
+
+def _names_of(obj: object) -> set[str]:
+    """Every attribute name ``obj`` has: its class's, its own, its slots."""
+    names = set(dir(type(obj))) | set(getattr(obj, "__dict__", {}))
+    for klass in type(obj).__mro__:
+        slots = getattr(klass, "__slots__", ())
+        names |= {slots} if isinstance(slots, str) else set(slots)
+    return names
+
+
+def _own_vocabulary() -> set[str]:
+    """The attribute names rtglint defines itself (outside the hooks): its classes',
+    functions' and module-level or class-level names, and every attribute it assigns."""
+    own: set[str] = set()
+
+    def visit(node: ast.AST, scope: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                own.add(child.name)
+                visit(child, "class" if isinstance(child, ast.ClassDef) else "function")
+                continue
+            if scope != "function" and isinstance(child, (ast.Assign, ast.AnnAssign)):
+                targets = child.targets if isinstance(child, ast.Assign) else [child.target]
+                own.update(n.id for t in targets for n in ast.walk(t) if isinstance(n, ast.Name))
+            if isinstance(child, ast.Attribute) and isinstance(child.ctx, ast.Store):
+                own.add(child.attr)
+            visit(child, scope)
+
+    for path in PACKAGE.rglob("*.py"):
+        if path != LARK_HOOKS:
+            visit(ast.parse(path.read_text(encoding="utf-8")), "module")
+    return own
+
+
+def lark_internal_names() -> tuple[set[str], set[str]]:
+    """The names of Lark's internals, taken from a real parser, its lexers (each made whole:
+    some build their parts on first use) and an interactive parser's state, less Lark's
+    public names and those of the builtin, re, numpy, mmap, click and typer types (which
+    rtglint's code works with too): (the names no
+    ``getattr`` may reach, the names no attribute may reach, which leaves out rtglint's own
+    vocabulary too)."""
+    import mmap
+    import re
+
+    import click
+    import numpy as np
+    import typer
+    from lark import Lark, Token, Transformer, Tree, exceptions
+
+    from rtglint.parse.grammars import parser
+    from rtglint.reading.dialect import Dialect
+
+    lark = parser(Dialect.RTG20)
+    interactive = lark.parse_interactive("HEADER_TITLE x\n", start="start")
+    state = interactive.parser_state
+    thread = interactive.lexer_thread
+    terminal = lark.get_terminal("ROWS")
+    for basic in (*lark.parser.lexer.lexers.values(), lark.parser.lexer.root_lexer):
+        assert basic.scanner is not None
+    internal = [lark, lark.parser, lark.parser.lexer, lark.lexer_conf, lark.parser.parser, interactive, state,
+                state.parse_conf, thread, thread.state, thread.state.line_ctr, terminal, terminal.pattern,
+                *lark.parser.lexer.lexers.values()]
+    public: set[str] = set()
+    for klass in (Lark, Token, Tree, Transformer, type(interactive)):
+        public |= set(dir(klass))
+    errors = (exceptions.UnexpectedToken(Token("A", "a"), {"B"}), exceptions.UnexpectedCharacters("a", 0, 1, 1),
+              exceptions.UnexpectedEOF({"B"}))
+    for error in errors:
+        public |= _names_of(error)
+    common: set[str] = set()
+    for kind in (str, bytes, list, dict, set, tuple, int, float, object, re.Pattern, re.Match, np.ndarray,
+                 mmap.mmap, Path, click.Command, click.Context, click.Parameter, typer.Typer):
+        common |= set(dir(kind))
+    names = {n for obj in internal for n in _names_of(obj) if not (n.startswith("__") and n.endswith("__"))}
+    reached = names - public - common
+    return reached, reached - _own_vocabulary()
+
+
+def lark_reaches(code: str, by_getattr: set[str], by_attribute: set[str]) -> list[str]:
+    """Where ``code`` imports a lark submodule or a non-public name of lark, or reaches a name
+    of Lark's internals (an attribute, or a string given to getattr, hasattr or setattr)."""
+    found: list[str] = []
+    for node in ast.walk(ast.parse(code)):
+        if isinstance(node, ast.Import):
+            found += [f"{node.lineno}: import {a.name}" for a in node.names
+                      if a.name.startswith("lark.") and a.name != "lark.exceptions"]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            if node.module.startswith("lark.") and node.module != "lark.exceptions":
+                found.append(f"{node.lineno}: from {node.module} import ...")
+            elif node.module == "lark":
+                found += [f"{node.lineno}: from lark import {a.name}" for a in node.names
+                          if a.name not in LARK_PUBLIC]
+        elif isinstance(node, ast.Attribute) and node.attr in by_attribute:
+            found.append(f"{node.lineno}: .{node.attr}")
+        elif (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+              and node.func.id in ("getattr", "hasattr", "setattr") and len(node.args) >= 2
+              and isinstance(node.args[1], ast.Constant) and node.args[1].value in by_getattr):
+            found.append(f"{node.lineno}: {node.func.id}(..., {node.args[1].value!r})")
+    return found
+
+
+def test_only_lark_hooks_reaches_larks_internals() -> None:
+    by_getattr, by_attribute = lark_internal_names()
+    found = [f"{path.relative_to(ROOT)}:{where}" for path in sorted(PACKAGE.rglob("*.py")) if path != LARK_HOOKS
+             for where in lark_reaches(path.read_text(encoding="utf-8"), by_getattr, by_attribute)]
+    assert not found, "Lark's internals reached outside rtglint/parse/lark_hooks.py:\n" + "\n".join(found)
+
+
+def test_the_lark_check_finds_what_the_hooks_do() -> None:
+    by_getattr, by_attribute = lark_internal_names()
+    assert {"lexer_conf", "root_lexer", "next_token", "line_ctr", "lexer_thread", "parser_state",
+            "value_stack", "parse_conf", "to_regexp", "terminals"} <= by_attribute
+    assert "position" in by_getattr  # (an attribute of rtglint's own too: only getattr is caught)
+    assert len(lark_reaches(LARK_HOOKS.read_text(encoding="utf-8"), by_getattr, by_attribute)) >= 10
+    bad = ("from lark.lexer import TextSlice\nimport lark.parsers\nfrom lark import Token, TextSlice\n"
+           "ip.lexer_thread.state.line_ctr.char_pos = 0\nn = getattr(error.state, 'position', None)\n")
+    assert {int(where.split(":")[0]) for where in lark_reaches(bad, by_getattr, by_attribute)} == {1, 2, 3, 4, 5}
+    good = ("from lark import Lark, Token, Tree\nfrom lark.exceptions import UnexpectedInput\n"
+            "ip.feed_token(Token('A', 'a'))\nip.accepts()\nerror.interactive_parser\ntoken.end_pos\n")
+    assert lark_reaches(good, by_getattr, by_attribute) == []

@@ -1,4 +1,4 @@
-"""Objects read whole (``rtglint/parse/blocks.py``) give exactly the document of the grammar.
+"""Objects read whole (``rtglint/parse/whole_objects.py``) give exactly the document of the grammar.
 
 Every input is parsed twice: as rtglint parses it (objects of the common shape read in one
 OBJECT_BLOCK token) and token by token through the LALR parser. The documents must be the
@@ -9,9 +9,8 @@ rule fixture, generated files of every dialect and the fuzzing campaign's mutati
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-from collections.abc import Iterator
+import functools
 
 import numpy as np
 import pytest
@@ -22,8 +21,9 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.parse import builder as document
 from rtglint.parse import recovery
-from rtglint.parse import whole_objects as blocks
-from rtglint.parse.whole_objects import BLOCK, ObjectText
+from rtglint.parse.grammars import parser
+from rtglint.parse.lark_hooks import ReadToken
+from rtglint.parse.whole_objects import BLOCK
 from rtglint.reading.decode import decode
 from rtglint.reading.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.reading.source import SourceText
@@ -79,28 +79,31 @@ def _outline(node: object) -> object:
             node.end_column, node.end_pos)
 
 
+def _read_whole(node: object) -> int:
+    """The objects read whole in a tree (those its OBJECT_BLOCK tokens carry)."""
+    if isinstance(node, Tree):
+        return sum(_read_whole(child) for child in node.children)
+    return len(node.read) if isinstance(node, ReadToken) else 0
+
+
 def _parse(data: bytes, dialect: Dialect | None, whole: bool) -> tuple[object, object, int]:
     source = decode(data, "x.rtg").source
     if source is None:  # binary: nothing is parsed
         return None, [], 0
     dialect = dialect or sniff_dialect(source.text) or Dialect.RTG20
     profile = sniff_profile(source.text, dialect)
-    saved = recovery.collecting
-    if not whole:
-        recovery.collecting = _token_by_token  # type: ignore[assignment]
+    parse_text = functools.partial(recovery.parse_text, objects_whole=whole)
+    result = parse_text(source, dialect)
+    saved = document.parse_text
+    document.parse_text = parse_text  # type: ignore[assignment]
     try:
-        result = recovery.parse_text(source, dialect)
         doc = document.parse_document(source, dialect, profile)
     finally:
-        recovery.collecting = saved  # type: ignore[assignment]
+        document.parse_text = saved  # type: ignore[assignment]
+    read_whole = sum(_read_whole(tree) for tree in result.trees)
     if not whole:
-        assert not result.blocks
-    return doc, [_outline(tree) for tree in result.trees], sum(len(run) for run in result.blocks.values())
-
-
-@contextlib.contextmanager
-def _token_by_token() -> Iterator[dict[int, list[ObjectText]]]:
-    yield {}  # the lexer is not told to read objects whole
+        assert not read_whole
+    return doc, [_outline(tree) for tree in result.trees], read_whole
 
 
 def assert_same_parse(data: bytes, dialect: Dialect | None = None) -> int:
@@ -144,5 +147,10 @@ def test_objects_that_are_not_of_the_common_shape_are_read_token_by_token():
     assert assert_same_parse(pre + odd, Dialect.RTG20) == 0
 
 
-def test_blocks_are_only_read_during_a_parse():
-    assert blocks._BLOCKS.get() is None
+def test_objects_are_read_whole_only_in_a_parse_that_asks():
+    """A parse with Lark's own ``parse`` (the parsers are shared) reads token by token."""
+    source = decode(next(p for p in EXAMPLES if p.suffix == ".rtg").read_bytes(), "x.rtg").source
+    assert source is not None
+    dialect = sniff_dialect(source.text) or Dialect.RTG20
+    assert _read_whole(recovery.parse_text(source, dialect).trees[0])  # taught once: it reads whole
+    assert not _read_whole(parser(dialect).parse(source.text, start="start"))

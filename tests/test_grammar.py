@@ -13,6 +13,7 @@ from lark.lexer import LexerState, TextSlice
 
 from rtglint.parse import messages
 from rtglint.parse.grammars import grammar_path, parser, rows_text
+from rtglint.parse.lark_hooks import state_number, terminal_regexp
 from rtglint.reading.dialect import Dialect
 
 
@@ -43,7 +44,7 @@ def test_every_example_finds_a_message(dialect: Dialect) -> None:
             try:
                 lark.parse(text, start="start")
             except UnexpectedInput as error:
-                assert messages.example_message(dialect, error.state) is not None, text
+                assert messages.example_message(dialect, state_number(error)) is not None, text
 
 
 _ROW_LINE = st.one_of(
@@ -58,7 +59,7 @@ _ROW_LINE = st.one_of(
 def test_fast_rows_match_is_the_rows_regex(lines: list[str], crlf: bool) -> None:
     text = ("\r\n" if crlf else "\n").join(lines) + ("\r\n" if crlf else "\n")
     lark = parser(Dialect.RTG20)
-    rows = re.compile(lark.get_terminal("ROWS").pattern.to_regexp())
+    rows = re.compile(terminal_regexp(lark, "ROWS"))
     expected = rows.match(text)
     for basic in {id(b): b for b in lark.parser.lexer.lexers.values()}.values():
         if "ROWS" in {t.name for t in basic.terminals}:

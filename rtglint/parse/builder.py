@@ -46,7 +46,7 @@ from rtglint.parse.rows.forked_lists import Deferred, SharedLists, size_of
 from rtglint.parse.rows.numeric import INT32_MAX, RowCheck, RowPiece
 from rtglint.parse.rows.small_lists import Pending, SmallLists, gatherable
 from rtglint.parse.stream_columns import StreamColumns
-from rtglint.parse.whole_objects import BLOCK, ListText, ObjectText, UsesText
+from rtglint.parse.whole_objects import BLOCK, ListText, ObjectText, UsesText, take_objects
 from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.findings import Finding, Issue, pointer
 from rtglint.reading.source import SourceText, Span
@@ -218,8 +218,8 @@ class _Builder:
                     handler = handlers.get(str(section.data))
                     if handler is not None:
                         handler(section)
-                elif section.type == BLOCK:  # an object read whole (rtglint.parse.whole_objects)
-                    for text in self.result.blocks.pop(section.start_pos or 0):  # done with it after
+                elif section.type == BLOCK:  # objects read whole (rtglint.parse.whole_objects)
+                    for text in take_objects(section):
                         self.object_text(text)
         self.small.decode()
         self.shared.decode()

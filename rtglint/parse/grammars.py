@@ -9,14 +9,16 @@ from __future__ import annotations
 import re
 from functools import cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from rtglint.parse import lark_hooks
 from rtglint.reading.dialect import Dialect
-from rtglint.reading.elided import ElidedLists
 from rtglint.support.package_data import grammar_dir
 
 if TYPE_CHECKING:
     from lark import Lark, Token
+
+    from rtglint.parse.lark_hooks import LinesLeftOut
 
 
 def grammar_path(dialect: Dialect) -> Path:
@@ -25,7 +27,8 @@ def grammar_path(dialect: Dialect) -> Path:
 
 @cache
 def parser(dialect: Dialect) -> Lark:
-    """The LALR parser (contextual lexer) of ``dialect``; built from Lark's cache."""
+    """The LALR parser (contextual lexer) of ``dialect``; built from Lark's cache, its lexer
+    taught to find rows fast (:func:`rtglint.parse.lark_hooks.scan_rows`)."""
     from lark import Lark
 
     text = grammar_path(dialect).read_text(encoding="utf-8")
@@ -37,27 +40,9 @@ def parser(dialect: Dialect) -> Lark:
         maybe_placeholders=False,
         cache=True,
     )
-    _scan_rows_fast(lark)
-    _root_lexer_without_rows(lark)
+    lark_hooks.scan_rows(lark, rows_at)
+    lark_hooks.root_lexer_without(lark, "ROWS")
     return lark
-
-
-def _root_lexer_without_rows(lark: Lark) -> None:
-    """The contextual lexer falls back to a lexer of every terminal to name the token it
-    found where another was expected. With ROWS in that lexer, every junk line would be
-    read as the start of a list running to the next tag: a quadratic cost over many bad
-    lines. The fallback never needs ROWS (a line that is rows is handled where rows belong)."""
-    from copy import copy
-
-    from lark.lexer import BasicLexer
-
-    lexer = getattr(lark.parser, "lexer", None)
-    if lexer is None or not hasattr(lexer, "root_lexer"):
-        return
-    conf = copy(lark.lexer_conf)
-    conf.terminals = [t for t in conf.terminals if t.name != "ROWS"]
-    conf.skip_validation = True
-    lexer.root_lexer = BasicLexer(conf)
 
 
 # ROWS is /(?:[ \t]*[^A-Z \t\r\n][^\r\n]*(?:\r?\n[ \t]*)+)+/: the lines of a list up to the next
@@ -68,7 +53,6 @@ def _root_lexer_without_rows(lark: Lark) -> None:
 # say where the rows are, so the builder slices one list at a time (rows_text()).
 _ROWS_START = re.compile(r"[ \t]*[^A-Z \t\r\n]")
 _ROWS_END = re.compile(r"\n[ \t]*(?=[A-Z])")
-_lines_left_out = ElidedLists.lines_left_out
 
 
 def rows_text(token: Token, text: str) -> str:
@@ -76,11 +60,12 @@ def rows_text(token: Token, text: str) -> str:
     return str(token) or text[token.start_pos or 0 : token.end_pos or 0]
 
 
-def rows_at(text: str, pos: int, limit: int) -> tuple[int, int, int] | None:
+def rows_at(text: str, pos: int, limit: int, lines_left_out: LinesLeftOut | None = None
+            ) -> tuple[int, int, int] | None:
     """The rows of a list that start at ``pos``: where they end (at the next line that starts
-    with a tag, else at ``limit``), how many lines they take (those an elided text left out
-    included: :mod:`rtglint.reading.elided`) and where the line after them starts; None when
-    no rows start there."""
+    with a tag, else at ``limit``), how many lines they take (with ``lines_left_out``, that
+    of an elided text, :mod:`rtglint.reading.elided`, the lines its stand-ins stand for) and
+    where the line after them starts; None when no rows start there."""
     if not _ROWS_START.match(text, pos, limit):
         return None
     found = _ROWS_END.search(text, pos, limit)
@@ -88,43 +73,13 @@ def rows_at(text: str, pos: int, limit: int) -> tuple[int, int, int] | None:
     last_newline = text.rfind("\n", pos, end)
     if last_newline < 0:
         return None
-    return end, text.count("\n", pos, end) + _lines_left_out(text, pos, end), last_newline + 1
-
-
-def _scan_rows_fast(lark: Lark) -> None:
-    from lark import Token
-
-    lexer = getattr(lark.parser, "lexer", None)
-    states = getattr(lexer, "lexers", None)
-    if not states:
-        return
-    for basic in {id(b): b for b in states.values()}.values():
-        if "ROWS" not in {t.name for t in basic.terminals}:
-            continue
-        regular = basic.next_token
-
-        def next_token(lex_state: Any, parser_state: Any = None, regular: Any = regular) -> Token:
-            counter = lex_state.line_ctr
-            whole: str = lex_state.text.text
-            limit: int = lex_state.text.end
-            pos: int = counter.char_pos
-            rows = rows_at(whole, pos, limit)
-            if rows is None:
-                return regular(lex_state, parser_state)
-            end, lines, line_start = rows
-            token = Token("ROWS", "", pos, counter.line, counter.column)
-            counter.line += lines
-            counter.line_start_pos = line_start
-            counter.char_pos = end
-            counter.column = end - counter.line_start_pos + 1
-            token.end_line, token.end_column, token.end_pos = counter.line, counter.column, end
-            lex_state.last_token = token
-            return token
-
-        basic.next_token = next_token
+    lines = text.count("\n", pos, end)
+    if lines_left_out is not None:
+        lines += lines_left_out(text, pos, end)
+    return end, lines, last_newline + 1
 
 
 @cache
 def row_pattern(dialect: Dialect, terminal: str) -> re.Pattern[str]:
     """The compiled pattern of one row terminal (``VEC3_ROW``, ``POLYGON_ROW`` …)."""
-    return re.compile(parser(dialect).get_terminal(terminal).pattern.to_regexp())
+    return re.compile(lark_hooks.terminal_regexp(parser(dialect), terminal))

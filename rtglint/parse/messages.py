@@ -243,6 +243,7 @@ def _state_index(dialect: Dialect) -> dict[int, str]:
     from lark.exceptions import UnexpectedInput
 
     from rtglint.parse.grammars import parser
+    from rtglint.parse.lark_hooks import state_number
 
     lark = parser(dialect)
     index: dict[int, str] = {}
@@ -251,18 +252,18 @@ def _state_index(dialect: Dialect) -> dict[int, str]:
             try:
                 lark.parse(text, start="start")
             except UnexpectedInput as error:
-                state = getattr(error, "state", None)
-                position = getattr(state, "position", None)
-                if isinstance(position, int) and position not in index:
-                    index[position] = label
+                state = state_number(error)
+                if state is not None and state not in index:
+                    index[state] = label
     return index
 
 
-def example_message(dialect: Dialect, state: object) -> str | None:
-    position = getattr(state, "position", None)
-    if not isinstance(position, int):
+def example_message(dialect: Dialect, state: int | None) -> str | None:
+    """The message of the known malformed lines that fail in parser state ``state``
+    (:func:`rtglint.parse.lark_hooks.state_number` of the error), if any."""
+    if state is None:
         return None
-    return _state_index(dialect).get(position)
+    return _state_index(dialect).get(state)
 
 
 # --- bad rows ---------------------------------------------------------------------------------

@@ -20,11 +20,10 @@ from typing import Any
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-from lark.lexer import TextSlice
 
-from rtglint.parse import messages
+from rtglint.parse import lark_hooks, messages
 from rtglint.parse.grammars import parser
-from rtglint.parse.whole_objects import ObjectText, collecting, read_objects_whole
+from rtglint.parse.whole_objects import read_objects_whole
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Issue, Related
 from rtglint.reading.source import SourceText, Span
@@ -72,7 +71,6 @@ class ParseResult:
     issues: list[Issue] = field(default_factory=list)
     synthetic: set[int] = field(default_factory=set)  # id() of placeholder tokens
     placeholders: list[Token] = field(default_factory=list)  # keeps those ids from reuse
-    blocks: dict[int, list[ObjectText]] = field(default_factory=dict)  # runs of objects read whole
     stopped: bool = False  # the issue limit was reached: later syntax issues are not reported
 
 
@@ -136,16 +134,12 @@ class _Recovery:
     def _skip_to(self, ip: Any, target: int) -> None:
         """Move the lexer to ``target`` (forward or back: a token lexed by the fallback lexer
         may have run past the line the error is on)."""
-        counter = ip.lexer_thread.state.line_ctr
         target = max(0, min(target, len(self.text)))
-        if target == counter.char_pos:
+        if target == lark_hooks.lexer_offset(ip):
             return
         line, column = self.source.position(target) if target < len(self.text) else (
             self.text.count("\n") + 1, 1)
-        counter.char_pos = target
-        counter.line = line
-        counter.column = column
-        counter.line_start_pos = target - column + 1
+        lark_hooks.move_lexer(ip, target, line, column)
 
     def _line_rest(self, line_end: int) -> int:
         """Where the rest of a line ends, before its CR LF."""
@@ -161,7 +155,7 @@ class _Recovery:
         return token
 
     def _open_section(self, ip: Any) -> Token | None:
-        for value in reversed(ip.parser_state.value_stack):
+        for value in reversed(lark_hooks.parse_stack(ip)):
             if isinstance(value, Token) and value.type in _OPENERS:
                 return value
             if isinstance(value, Tree) and value.data in ("object_section",):
@@ -169,7 +163,7 @@ class _Recovery:
         return None
 
     def _list_tag(self, ip: Any) -> str | None:
-        for value in reversed(ip.parser_state.value_stack):
+        for value in reversed(lark_hooks.parse_stack(ip)):
             if isinstance(value, Token) and value.type in _LIST_TAGS:
                 return value.type
             if isinstance(value, Token) and value.type in _OPENERS:
@@ -214,10 +208,10 @@ class _Recovery:
             if first and self._is_row(first[0]):
                 return self._bad_row(ip, line_start, line_end)
         word, word_start = self._word_at(offset)
-        return self._skip_bad_line(ip, word, word_start, allowed, error.state, at_start)
+        return self._skip_bad_line(ip, word, word_start, allowed, lark_hooks.state_number(error), at_start)
 
     def _skip_bad_line(self, ip: Any, word: str, word_start: int, allowed: set[str],
-                       state: object, at_start: bool) -> bool:
+                       state: int | None, at_start: bool) -> bool:
         """Report the line at ``word`` (unless it is a data line after an unknown tag) and
         move the lexer past it, or past the rest of it when the error is mid-line."""
         line_start, line_end = self._line_bounds(word_start)
@@ -270,7 +264,7 @@ class _Recovery:
         self._skip_to(ip, line_end + 1)
         return True
 
-    def _classify_word(self, word: str, word_start: int, allowed: set[str], state: object,
+    def _classify_word(self, word: str, word_start: int, allowed: set[str], state: int | None,
                        at_start: bool) -> int | None:
         """Report the problem at ``word``; return where to resume when a whole foreign
         section is to be skipped."""
@@ -333,7 +327,7 @@ class _Recovery:
             return self._end_of_file(ip, token)
         offset = token.start_pos if token.start_pos is not None else 0
         if token.type == "_NL":
-            return self._line_ends_early(ip, token, offset, expected, error.state)
+            return self._line_ends_early(ip, token, offset, expected, lark_hooks.state_number(error))
         # The fallback lexer may have read a longer token than the word at the error.
         word, word_start = self._word_at(offset)
         line_start, line_end = self._line_bounds(offset)
@@ -347,7 +341,7 @@ class _Recovery:
                            end_pos=word_start + len(word))
             if self._close_open_sections(ip, opener):
                 return True
-        return self._skip_bad_line(ip, word, word_start, expected, error.state, at_start)
+        return self._skip_bad_line(ip, word, word_start, expected, lark_hooks.state_number(error), at_start)
 
     def _close_open_sections(self, ip: Any, opener: Token) -> bool:
         """A section tag inside an open section: close it with placeholders, report, go on."""
@@ -365,7 +359,7 @@ class _Recovery:
         return True
 
     def _line_ends_early(self, ip: Any, token: Token, offset: int, expected: set[str],
-                         state: object) -> bool:
+                         state: int | None) -> bool:
         label = messages.example_message(self.dialect, state)
         message = (f"the line ends early: {label}" if label else
                    f"the line ends early; expected {messages.expected_list(expected)}")
@@ -401,25 +395,22 @@ class _Recovery:
         return words[0] if words else ""
 
 
-def parse_text(source: SourceText, dialect: Dialect) -> ParseResult:
-    """Parse ``source``; every syntax issue is in the result, never raised."""
+def parse_text(source: SourceText, dialect: Dialect, *, objects_whole: bool = True) -> ParseResult:
+    """Parse ``source``; every syntax issue is in the result, never raised. Objects of the
+    common shape are read whole (:mod:`rtglint.parse.whole_objects`) unless ``objects_whole``
+    is off (the tests compare the two)."""
     lark: Lark = parser(dialect)
     read_objects_whole(lark)
     result = ParseResult()
     recovery = _Recovery(source, dialect, result)
-    with collecting() as blocks:  # objects of the common shape are read whole (parse.blocks)
-        result.blocks = blocks
-        return _parse_sections(lark, source, recovery, result)
-
-
-def _parse_sections(lark: Lark, source: SourceText, recovery: _Recovery, result: ParseResult) -> ParseResult:
+    lines_left_out = source.elided.lines_left_out if source.elided is not None else None
     text = source.text
     start_symbol = "start"
     position = 0
     while position < len(text):
         try:
-            piece = TextSlice(text, position, len(text)) if position else text
-            result.trees.append(lark.parse(piece, start=start_symbol, on_error=recovery))
+            result.trees.append(lark_hooks.parse(lark, text, at=position, start=start_symbol, on_error=recovery,
+                                                 objects_whole=objects_whole, lines_left_out=lines_left_out))
             return result
         except UnexpectedInput as error:
             offset = getattr(error, "pos_in_stream", None) or 0

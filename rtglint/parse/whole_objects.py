@@ -9,10 +9,12 @@ first tries to read the whole object with patterns composed of the dialect's own
 (``OBJECT_START``, ``NAME``, ``COUNTER``, ``USES_MATERIAL``, ``INT``, the list tags,
 ``SPACE_WORD``, ``ROWS``, ``OBJECT_END``, ``_NL``; nothing about them is written twice),
 and then the objects that follow it the same way. When every line of an object matches,
-it hands the parser one ``OBJECT_BLOCK`` token for the run of such objects and keeps,
-beside it, for each of them what the builder takes from an object (:class:`ObjectText`: its words
-with their places, and its lists' rows), so the builder makes the same object section
-from either (``tests/test_blocks.py`` compares the documents).
+it hands the parser one ``OBJECT_BLOCK`` token for the run of such objects, which carries
+for each of them what the builder takes from an object (:func:`take_objects`, each an
+:class:`ObjectText`: its words with their places, and its lists' rows), so the builder makes
+the same object section from either (``tests/test_blocks.py`` compares the documents). The
+lexer is taught this once per parser (:func:`read_objects_whole`, with
+:func:`rtglint.parse.lark_hooks.read_objects_whole`) and does it in the parses that ask.
 An object that does not match in full is lexed token by token as before, so every syntax
 error is still found, reported and recovered from by the grammar.
 """
@@ -20,12 +22,11 @@ error is still found, reported and recovered from by the grammar.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
-from contextlib import contextmanager
-from contextvars import ContextVar
-from typing import TYPE_CHECKING, Any
+from functools import cache
+from typing import TYPE_CHECKING
 
 from rtglint.model.document import Word
+from rtglint.parse import lark_hooks
 from rtglint.parse.grammars import rows_at
 from rtglint.parse.rows.numeric import RowPiece
 from rtglint.reading.source import Span
@@ -33,6 +34,8 @@ from rtglint.support.records import record
 
 if TYPE_CHECKING:
     from lark import Lark, Token
+
+    from rtglint.parse.lark_hooks import LinesLeftOut
 
 BLOCK = "OBJECT_BLOCK"
 _LIST_KIND = {"VERTEX": "vertex_list", "COLOR": "color_list", "NORMAL": "normal_list",
@@ -70,31 +73,14 @@ class ObjectText:
     end_name: Word | None
 
 
-# The objects read whole in the parse under way, by the offset of their OBJECT_BLOCK token:
-# one token stands for a run of objects, one after the other.
-_BLOCKS: ContextVar[dict[int, list[ObjectText]] | None] = ContextVar("rtglint_object_blocks", default=None)
-
-
-@contextmanager
-def collecting() -> Iterator[dict[int, list[ObjectText]]]:
-    """Read objects whole during the parse this encloses; yields them by offset. Outside
-    it the lexer reads objects token by token."""
-    blocks: dict[int, list[ObjectText]] = {}
-    reset = _BLOCKS.set(blocks)
-    try:
-        yield blocks
-    finally:
-        _BLOCKS.reset(reset)
-
-
 class ObjectReader:
     """The object patterns of one grammar, and the reader that takes an object apart."""
 
     def __init__(self, lark: Lark) -> None:
-        names = {t.name for t in lark.terminals}
+        names = lark_hooks.terminal_names(lark)
 
         def term(name: str) -> str:
-            return lark.get_terminal(name).pattern.to_regexp()
+            return lark_hooks.terminal_regexp(lark, name)
 
         sep = r"[ \t]+"
         end = rf"[ \t]*(?P<nl>{term('_NL')})"
@@ -108,8 +94,21 @@ class ObjectReader:
         self.list_line = re.compile(rf"(?P<tag>{tags})(?:{sep}(?P<space>{term('SPACE_WORD')}))?{end}")
         self.end = re.compile(rf"(?P<tag>{term('OBJECT_END')})(?:{sep}(?P<name>{term('NAME')}))?{end}")
 
-    def read(self, text: str, pos: int, limit: int, line: int, line_start: int
-             ) -> tuple[ObjectText, int, int, int] | None:
+    def read_run(self, text: str, pos: int, limit: int, line: int, line_start: int,
+                 lines_left_out: LinesLeftOut | None) -> tuple[int, int, int, list[ObjectText]] | None:
+        """The objects one after the other from ``pos`` that match whole: where they end
+        (offset, line, start of that line) and what they are; None if the first does not."""
+        run: list[ObjectText] = []
+        while text.startswith("OBJECT_START", pos):
+            read = self.read(text, pos, limit, line, line_start, lines_left_out)
+            if read is None:
+                break
+            found, pos, line, line_start = read
+            run.append(found)
+        return (pos, line, line_start, run) if run else None
+
+    def read(self, text: str, pos: int, limit: int, line: int, line_start: int,
+             lines_left_out: LinesLeftOut | None = None) -> tuple[ObjectText, int, int, int] | None:
         """The object at ``pos`` and where it ends (offset, line, start of that line); None
         unless the whole object matches."""
 
@@ -158,7 +157,7 @@ class ObjectReader:
                 return None
             next_line(listed)
             pieces: tuple[RowPiece, ...] = ()
-            rows = rows_at(text, pos, limit)  # as the lexer reads a ROWS token
+            rows = rows_at(text, pos, limit, lines_left_out)  # as the lexer reads a ROWS token
             if rows is not None:
                 stop, lines, after = rows
                 pieces = (RowPiece(text, line, False, pos, stop),)
@@ -173,52 +172,24 @@ class ObjectReader:
         return read, pos, line, line_start
 
 
-_READY = "_rtglint_reads_objects_whole"  # set on a parser whose lexers do
-
-
 def read_objects_whole(lark: Lark) -> None:
-    """Let the lexer states of ``lark`` that may begin a section read an object in one
-    token (once per parser; the parsers are built once and kept)."""
-    from lark import Token
+    """Let the lexer states of ``lark`` that may begin a section read a run of objects in
+    one token, in a parse that asks for it (once per parser; the parsers are built once
+    and kept)."""
+    if "OBJECT_START" in lark_hooks.terminal_names(lark):  # (AnimRTG has no objects)
+        lark_hooks.read_objects_whole(lark, "OBJECT_START", BLOCK, _reader(lark).read_run)
 
-    if getattr(lark, _READY, False):
-        return
-    setattr(lark, _READY, True)
-    lexer = getattr(lark.parser, "lexer", None)
-    states = getattr(lexer, "lexers", None)
-    if not states or "OBJECT_START" not in {t.name for t in lark.terminals}:
-        return  # AnimRTG has no objects
-    reader = ObjectReader(lark)
-    for basic in {id(b): b for b in states.values()}.values():
-        if "OBJECT_START" not in {t.name for t in basic.terminals}:
-            continue
-        regular = basic.next_token
 
-        def next_token(lex_state: Any, parser_state: Any = None, regular: Any = regular) -> Token:
-            blocks = _BLOCKS.get()
-            counter = lex_state.line_ctr
-            whole: str = lex_state.text.text
-            pos: int = counter.char_pos
-            if (blocks is None or parser_state is None or not whole.startswith("OBJECT_START", pos)
-                    or BLOCK not in parser_state.parse_conf.states[parser_state.position]):
-                return regular(lex_state, parser_state)
-            limit: int = lex_state.text.end
-            run: list[ObjectText] = []
-            end, line, line_start = pos, counter.line, counter.line_start_pos
-            while whole.startswith("OBJECT_START", end):  # objects one after the other
-                read = reader.read(whole, end, limit, line, line_start)
-                if read is None:
-                    break
-                found, end, line, line_start = read
-                run.append(found)
-            if not run:
-                return regular(lex_state, parser_state)
-            token = Token(BLOCK, "", pos, counter.line, counter.column)
-            counter.line, counter.line_start_pos, counter.char_pos = line, line_start, end
-            counter.column = end - line_start + 1
-            token.end_line, token.end_column, token.end_pos = counter.line, counter.column, end
-            lex_state.last_token = token
-            blocks[pos] = run
-            return token
+@cache
+def _reader(lark: Lark) -> ObjectReader:
+    return ObjectReader(lark)
 
-        basic.next_token = next_token
+
+def take_objects(token: Token) -> list[ObjectText]:
+    """The objects an ``OBJECT_BLOCK`` token stands for, handed over once: the token lets
+    go of them (the builder is done with each as it goes, and a tree of 10^5 objects does
+    not keep them all to its end)."""
+    assert isinstance(token, lark_hooks.ReadToken)
+    objects: list[ObjectText] = token.read
+    token.read = []
+    return objects
