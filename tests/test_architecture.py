@@ -298,3 +298,45 @@ def test_the_lark_check_finds_what_the_hooks_do() -> None:
     good = ("from lark import Lark, Token, Tree\nfrom lark.exceptions import UnexpectedInput\n"
             "ip.feed_token(Token('A', 'a'))\nip.accepts()\nerror.interactive_parser\ntoken.end_pos\n")
     assert lark_reaches(good, by_getattr, by_attribute) == []
+
+
+# -- what modules share is public: no underscored name is imported from another module --------
+def underscored_imports(code: str, own: str, known: dict[str, Path]) -> Iterator[str]:
+    """Where ``code`` (module ``own``) uses a ``_name`` of another rtglint module (``from m
+    import _x``, or ``m._x`` of a module it imports), dunders such as ``rtglint.__version__``
+    aside."""
+    tree = ast.parse(code)
+    imported_modules: dict[str, str] = {}  # local name -> rtglint module
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0 and node.module.startswith("rtglint"):
+            for alias in node.names:
+                full = f"{node.module}.{alias.name}"
+                if full in known:
+                    imported_modules[alias.asname or alias.name] = full
+                elif alias.name.startswith("_") and not alias.name.startswith("__"):
+                    yield f"{node.lineno}: from {node.module} import {alias.name}"
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("rtglint") and alias.asname:
+                    imported_modules[alias.asname] = alias.name
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                and imported_modules.get(node.value.id, own) != own
+                and node.attr.startswith("_") and not node.attr.startswith("__")):
+            yield f"{node.lineno}: {imported_modules[node.value.id]}.{node.attr}"
+
+
+def test_no_module_imports_an_underscored_name_from_another() -> None:
+    known = modules()
+    found = [f"{path.relative_to(ROOT)}:{where}" for name, path in known.items()
+             for where in underscored_imports(path.read_text(encoding="utf-8"), name, known)]
+    assert not found, "underscored names used from another module (make them public):\n" + "\n".join(found)
+
+
+def test_the_underscore_check_finds_them() -> None:
+    code = ("from rtglint.parse.rows.vectors import _fixed_rows\nfrom rtglint.parse.rows import vectors\n"
+            "vectors._full_rows\nfrom rtglint import __version__\nvectors.token_rows\n")
+    assert list(underscored_imports(code, "rtglint.parse.rows.routes", modules())) == [
+        "1: from rtglint.parse.rows.vectors import _fixed_rows", "3: rtglint.parse.rows.vectors._full_rows"]
+    assert list(underscored_imports(code, "rtglint.parse.rows.vectors", modules())) == [
+        "1: from rtglint.parse.rows.vectors import _fixed_rows"]

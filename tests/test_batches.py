@@ -18,7 +18,7 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import lint_bytes
 from rtglint.model import joined as batches
-from rtglint.parse import builder as document
+from rtglint.parse.rows import routes
 from rtglint.reading.dialect import Dialect
 
 _GOOD = b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n"
@@ -77,7 +77,7 @@ def _lint(data: bytes, dialect: Dialect | None) -> list[str]:
 def assert_same_lint(data: bytes, dialect: Dialect | None = None) -> list[str]:
     together = _lint(data, dialect)
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(document, "gatherable", lambda pieces: False)
+        patch.setattr(routes, "gatherable", lambda pieces, source: False)
         patch.setattr(batches, "ALONE_ROWS", 1)
         alone = _lint(data, dialect)
     assert together == alone

@@ -13,7 +13,7 @@ import pytest
 from rtglint.config.options import LintOptions
 from rtglint.engine import file as engine
 from rtglint.engine.file import lint_path
-from rtglint.parse.rows import numeric as rows
+from rtglint.parse.rows import chunks_in_two, lists_in_two, pieces, routes
 from rtglint.reading import decode as reading
 from rtglint.reading import file_bytes
 from rtglint.support import forking
@@ -47,7 +47,7 @@ def small_thresholds(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(file_bytes, "MAP_AT", 1)
     monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
-    monkeypatch.setattr(rows, "CHUNK", 4096)
+    monkeypatch.setattr(pieces, "CHUNK", 4096)
 
 
 def _variants(base: str) -> dict[str, str]:
@@ -96,7 +96,7 @@ def test_elided_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest
         monkeypatch.setattr(reading, "ELIDE_FILES_FROM", 1)
     monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
     monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
-    monkeypatch.setattr(rows, "CHUNK", 4096)
+    monkeypatch.setattr(pieces, "CHUNK", 4096)
     if loaded == "read" and name != "no_final_newline":
         source = reading.decode(path.read_bytes(), str(path)).source
         assert source is not None and source.elided
@@ -129,7 +129,7 @@ def test_pa20_and_rtg18_take_the_elided_path_with_the_same_findings(
         expected[name] = _findings(tmp_path / name)
     monkeypatch.setattr(file_bytes, "MAP_AT", 1)
     monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
-    monkeypatch.setattr(rows, "CHUNK", 8192)
+    monkeypatch.setattr(pieces, "CHUNK", 8192)
     for name in texts:
         assert _findings(tmp_path / name) == expected[name]
 
@@ -323,17 +323,13 @@ def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresh
 
 @pytest.fixture
 def two_processes(monkeypatch: pytest.MonkeyPatch, small_thresholds: None) -> None:
-    from rtglint.parse.rows import forked_chunks as split
-
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
 
 
 def _lint_many_ways(path: Path, monkeypatch: pytest.MonkeyPatch) -> list[list[tuple[object, ...]]]:
-    from rtglint.parse.rows import forked_chunks as split
-
     out = []
     for at in (1 << 60, 4096):
-        monkeypatch.setattr(split, "SPLIT_AT", at)
+        monkeypatch.setattr(routes, "SPLIT_AT", at)
         out.append(_findings(path))
     return out
 
@@ -341,9 +337,7 @@ def _lint_many_ways(path: Path, monkeypatch: pytest.MonkeyPatch) -> list[list[tu
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_row", "crlf"])
 def test_two_processes_give_the_findings_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                 small_thresholds: None, name: str) -> None:
-    from rtglint.parse.rows import forked_chunks as split
-
-    calls = _calls(monkeypatch, split, "results")
+    calls = _calls(monkeypatch, chunks_in_two, "shared_chunks")
     text = _variants(generate.maya(2000).replace("\r\n", "\n"))[name]
     path = tmp_path / "big.rtg"
     path.write_bytes(text.encode("latin-1"))
@@ -364,13 +358,11 @@ def test_pa20_and_rtg18_in_two_processes(tmp_path: Path, monkeypatch: pytest.Mon
 
 def _split_and_expected(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, list[tuple[object, ...]]]:
     """A file with findings, its findings in one process, and lists split from now on."""
-    from rtglint.parse.rows import forked_chunks as split
-
     path = tmp_path / "big.rtg"
     path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
-    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    monkeypatch.setattr(routes, "SPLIT_AT", 1 << 60)
     expected = _findings(path)
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
+    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
     return path, expected
 
 
@@ -383,12 +375,10 @@ def test_the_faster_process_takes_more_chunks(tmp_path: Path, monkeypatch: pytes
     import time
     from contextlib import closing
 
-    from rtglint.parse.rows import forked_chunks as split
-
     path, expected = _split_and_expected(tmp_path, monkeypatch)
     parent = os.getpid()
     mine: list[int] = []
-    real = split.results
+    real = chunks_in_two.shared_chunks
 
     def counted(data, chunks, decode):  # type: ignore[no-untyped-def]
         def slow_child(raw: bytes):  # type: ignore[no-untyped-def]
@@ -406,7 +396,7 @@ def test_the_faster_process_takes_more_chunks(tmp_path: Path, monkeypatch: pytes
                 yield item
         mine.extend((here, len(chunks)))
 
-    monkeypatch.setattr(split, "results", counted)
+    monkeypatch.setattr(chunks_in_two, "shared_chunks", counted)
     assert _findings(path) == expected
     here, total = sum(mine[0::2]), sum(mine[1::2])
     assert total > 20
@@ -420,25 +410,23 @@ def test_a_child_that_fails_or_dies_leaves_the_work_to_this_process(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, two_processes: None) -> None:
     import os
 
-    from rtglint.parse.rows import forked_chunks as split
-
     path, expected = _split_and_expected(tmp_path, monkeypatch)
     parent = os.getpid()
-    real_there = split._decode_there
+    real_there = chunks_in_two._decode_in_child
 
     def failing(*args):  # type: ignore[no-untyped-def]
         if os.getpid() != parent:
             raise RuntimeError("a bug in the child")
         return real_there(*args)
 
-    monkeypatch.setattr(split, "_decode_there", failing)
+    monkeypatch.setattr(chunks_in_two, "_decode_in_child", failing)
     assert _findings(path) == expected
 
     def dying(*args):  # type: ignore[no-untyped-def]
         assert os.getpid() != parent
         os._exit(3)
 
-    monkeypatch.setattr(split, "_decode_there", dying)
+    monkeypatch.setattr(chunks_in_two, "_decode_in_child", dying)
     assert _findings(path) == expected
 
 
@@ -530,14 +518,12 @@ def _counts(shares: list[tuple[tuple[object, ...], object]]) -> list[int]:
 @pytest.mark.parametrize("name", ["clean", "findings", "bad_rows"])
 def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
-    from rtglint.parse.rows import forked_lists as shared_lists
-
     path = tmp_path / "many.rtg"
     path.write_bytes(_many_objects(name).encode())
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
+    monkeypatch.setattr(routes, "SHARE_AT", 1 << 60)
     one = _findings(path)
     assert (name == "clean") == (not one)
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    monkeypatch.setattr(routes, "SHARE_AT", 4096)
     shares = _calls(monkeypatch, forking, "share")
     assert _findings(path) == one
     assert shares and max(_counts(shares)) >= 12, "the lists were not shared"
@@ -547,25 +533,23 @@ def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pyt
                                                 small_thresholds: None) -> None:
     import os
 
-    from rtglint.parse.rows import forked_lists as shared_lists
-
     path = tmp_path / "many.rtg"
     path.write_bytes(_many_objects("bad_rows").encode())
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 1 << 60)
+    monkeypatch.setattr(routes, "SHARE_AT", 1 << 60)
     one = _findings(path)
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    monkeypatch.setattr(routes, "SHARE_AT", 4096)
     parent = os.getpid()
-    real = shared_lists._there
+    real = lists_in_two._in_child
     calls = [0]
 
-    def flaky(deferred):  # type: ignore[no-untyped-def]
+    def flaky(waiting, decode):  # type: ignore[no-untyped-def]
         assert os.getpid() != parent
         calls[0] += 1
         if calls[0] % 2:
             raise RuntimeError("a bug in the child")
-        return real(deferred)
+        return real(waiting, decode)
 
-    monkeypatch.setattr(shared_lists, "_there", flaky)
+    monkeypatch.setattr(lists_in_two, "_in_child", flaky)
     assert _findings(path) == one
 
 
@@ -621,14 +605,11 @@ def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkey
     import multiprocessing
     import os
 
-    from rtglint.parse.rows import forked_chunks as split
-    from rtglint.parse.rows import forked_lists as shared_lists
-
     path = tmp_path / "big.rtg"
     path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
     expected = _findings(path)
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
-    monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
+    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
+    monkeypatch.setattr(routes, "SHARE_AT", 4096)
     monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
     monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
 
@@ -736,7 +717,6 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
     is put together as before. Either way the tables are those of one process, to the bit."""
     import mmap
 
-    from rtglint.parse.rows import forked_chunks as split
     from rtglint.support import forking
 
     variants = _variants(generate.maya(3000).replace("\r\n", "\n"))
@@ -750,10 +730,10 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
     variants["blank_lines_after"] = "\n".join(after)
     path = tmp_path / "big.rtg"
     path.write_bytes(variants[name].encode("latin-1"))
-    monkeypatch.setattr(split, "SPLIT_AT", 1 << 60)
+    monkeypatch.setattr(routes, "SPLIT_AT", 1 << 60)
     one = _tables(path)
-    monkeypatch.setattr(split, "SPLIT_AT", 4096)
-    calls = _calls(monkeypatch, rows, "_placed_in_two")
+    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
+    calls = _calls(monkeypatch, chunks_in_two, "placed_in_two")
     two = _tables(path)
     owners = [None if table is None else _owner(table.values) for _, table in calls]  # type: ignore[attr-defined]
     placed = [isinstance(owner, mmap.mmap) or isinstance(getattr(owner, "obj", None), mmap.mmap)

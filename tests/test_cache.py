@@ -195,7 +195,7 @@ def test_the_code_fingerprint_covers_rules_grammars_and_the_engine(monkeypatch: 
 
     package = Path(rtglint.__file__).parent
     watched = [package / (module.removeprefix("rtglint.").replace(".", "/") + ".py") for module in RULE_MODULES]
-    watched += sorted(grammar_dir().glob("*.lark")) + [package / "engine" / "file.py", package / "parse" / "rows" / "bulk.py"]
+    watched += sorted(grammar_dir().glob("*.lark")) + [package / "engine" / "file.py", package / "parse" / "rows" / "block_tokens.py"]
     assert len(watched) > len(RULE_MODULES) + 2
     original = code_fingerprint()
     real_read = Path.read_bytes

@@ -13,10 +13,8 @@ from hypothesis import strategies as st
 
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.grammars import row_pattern
-from rtglint.parse.rows import numeric as rows
-from rtglint.parse.rows import polygons
-from rtglint.parse.rows.numeric import RowCheck, RowPiece, decode_rows
-from rtglint.parse.rows.polygons import decode_polygons
+from rtglint.parse.rows import pieces, polygons, routes, vectors
+from rtglint.parse.rows.pieces import RowBlock, RowCheck, RowForm, RowPiece
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Issue
 from rtglint.reading.source import SourceText
@@ -25,6 +23,33 @@ from rtglint.reading.source import SourceText
 def _check(text: str, tag: str, terminal: str, dialect: Dialect = Dialect.RTG20) -> tuple[RowCheck, list[Issue]]:
     issues: list[Issue] = []
     return RowCheck(tag, row_pattern(dialect, terminal), dialect, SourceText(text), issues.append), issues
+
+
+def _form(counters: bool, dtype: type[np.floating] = np.float64, width: int = 3) -> RowForm:
+    return RowForm(width, width, counters, dtype, Dialect.RTG20)
+
+
+def _polygon_form(counters: bool, dialect: Dialect = Dialect.RTG20) -> RowForm:
+    return RowForm(0, 0, counters, np.float64, dialect)
+
+
+def _vectors(piece: RowPiece, counters: bool, dtype: type[np.floating] = np.float64) -> RowTable | None:
+    """A block of VERTEX rows by the bulk decoders, in the routes' order."""
+    return routes.decode_block("VERTEX", piece, _form(counters, dtype))  # type: ignore[return-value]
+
+
+def _polygons(piece: RowPiece, counters: bool, dialect: Dialect) -> PolygonList | None:
+    """A block of POLYGON rows by the bulk decoders, in the routes' order."""
+    return routes.decode_block("POLYGON", piece, _polygon_form(counters, dialect))  # type: ignore[return-value]
+
+
+def decode_rows(pieces: list[RowPiece], width: int, *, counters_on: bool, check: RowCheck) -> RowTable:
+    assert width == 3
+    return routes.decode_list("VERTEX", pieces, check, counters_on=counters_on)  # type: ignore[return-value]
+
+
+def decode_polygons(pieces: list[RowPiece], *, counters_on: bool, check: RowCheck) -> PolygonList:
+    return routes.decode_list("POLYGON", pieces, check, counters_on=counters_on)  # type: ignore[return-value]
 
 
 def _equal(a: object, b: object) -> None:
@@ -50,9 +75,9 @@ RTG18_POLYGONS = "".join(
 @pytest.mark.parametrize("block, counters", [(VERTICES, False), (COUNTED, True)])
 def test_numeric_fast_path_equals_row_by_row(block: str, counters: bool) -> None:
     check, issues = _check(block, "VERTEX", "VEC3_ROW")
-    fast = rows._decode_block(RowPiece(block, 10), 3, 3, counters)
+    fast = _vectors(RowPiece(block, 10), counters)
     assert fast is not None
-    slow = rows._decode_rows_slow([RowPiece(block, 10)], 3, 3, counters, check)
+    slow = vectors.rows_one_by_one([RowPiece(block, 10)], _form(counters), check)
     _equal(fast, slow)
     assert not issues
 
@@ -62,9 +87,9 @@ def test_numeric_fast_path_equals_row_by_row(block: str, counters: bool) -> None
     (RTG18_POLYGONS, True, Dialect.RTG18)])
 def test_polygon_fast_path_equals_row_by_row(block: str, counters: bool, dialect: Dialect) -> None:
     check, issues = _check(block, "POLYGON", "POLYGON_ROW", dialect)
-    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    fast = _polygons(RowPiece(block, 3), counters, dialect)
     assert fast is not None
-    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    slow = polygons.polygons_one_by_one([RowPiece(block, 3)], _polygon_form(counters, check.dialect), check)
     _equal(fast, slow)
     assert not issues
 
@@ -78,8 +103,8 @@ def test_integer_polygons_decode_as_row_by_row(row: str) -> None:
     block = MAYA_POLYGONS[:400] + row + "\n" + MAYA_POLYGONS[400:800]
     block = block[: block.rfind("\n") + 1]
     check, issues = _check(block, "POLYGON", "POLYGON_ROW")
-    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], False, check)
-    fast = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+    slow = polygons.polygons_one_by_one([RowPiece(block, 3)], _polygon_form(False, check.dialect), check)
+    fast = _polygons(RowPiece(block, 3), False, Dialect.RTG20)
     if issues:
         assert fast is None  # the slow path reports the row
     else:
@@ -92,7 +117,7 @@ def test_small_lists_take_the_row_by_row_path_with_the_same_result(monkeypatch: 
     block = block[: block.rfind("\n") + 1]
     check, _ = _check(block, "POLYGON", "POLYGON_ROW")
     small = decode_polygons([RowPiece(block, 1)], counters_on=False, check=check)
-    monkeypatch.setattr(rows, "SMALL", 0)
+    monkeypatch.setattr(routes, "SMALL", 0)
     _equal(decode_polygons([RowPiece(block, 1)], counters_on=False, check=check), small)
 
 
@@ -104,8 +129,8 @@ def test_chunking_changes_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     polygons_piece = RowPiece(MAYA_POLYGONS, 1)
     pcheck, _ = _check(MAYA_POLYGONS, "POLYGON", "POLYGON_ROW")
     polygons = decode_polygons([polygons_piece], counters_on=False, check=pcheck)
-    monkeypatch.setattr(rows, "CHUNK", 97)
-    assert len(list(rows.chunks([piece]))) > 10
+    monkeypatch.setattr(pieces, "CHUNK", 97)
+    assert len(list(pieces.chunks([piece]))) > 10
     _equal(decode_rows([piece], 3, counters_on=False, check=check), whole)
     _equal(decode_polygons([polygons_piece], counters_on=False, check=pcheck), polygons)
 
@@ -130,12 +155,12 @@ def test_polygon_tails_in_rtg20_are_rtg407_at_the_tail() -> None:
 
 @pytest.mark.parametrize("raw", [b"", b"\n", b"1 2 3\n", b"1 2 3", b"  1 2\r\n\r\n3\n\n", b"\t1\t 2 \n 3", b"1 2\n\n"])
 def test_tokens_per_line_counts_what_a_scan_finds(raw: bytes) -> None:
-    from rtglint.parse.rows import bulk
+    from rtglint.parse.rows import block_tokens
 
     lines = raw.split(b"\n")
     if raw.endswith(b"\n") or not raw:  # no line after the last newline, none in nothing
         lines.pop()
-    assert bulk.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]
+    assert block_tokens.tokens_per_line(raw).tolist() == [len(line.split()) for line in lines]
 
 
 def _record(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list[bool]:
@@ -158,12 +183,12 @@ def _polygons_three_ways(monkeypatch: pytest.MonkeyPatch, block: str, path: str,
     the marker path gives what the token path gives (or leaves the block to it), and the
     row-by-row path agrees. Whether the marker path decoded the block, each time."""
     taken = _record(monkeypatch, polygons, path)
-    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    fast = _polygons(RowPiece(block, 3), counters, dialect)
     assert taken, f"{path} was not tried"
     monkeypatch.setattr(polygons, path, lambda *args: None)
-    general = polygons._decode_polygon_block(RowPiece(block, 3), counters, dialect)
+    general = _polygons(RowPiece(block, 3), counters, dialect)
     check, _ = _check(block, "POLYGON", "POLYGON_ROW", dialect)
-    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], counters, check)
+    slow = polygons.polygons_one_by_one([RowPiece(block, 3)], _polygon_form(counters, check.dialect), check)
     if general is None:
         assert fast is None
     else:
@@ -202,8 +227,8 @@ def test_a_tag_letter_glued_to_a_number_is_left_to_the_row_by_row_path(row: str)
     """Regression: "2n" lost its letter in the bulk parse and passed as 2."""
     block = "\n".join(PA_POLYGONS.split("\n")[:5] + [row] + PA_POLYGONS.split("\n")[5:])
     check, issues = _check(block, "POLYGON", "POLYGON_ROW")
-    slow = polygons._decode_polygons_slow([RowPiece(block, 3)], True, check)
-    fast = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG20)
+    slow = polygons.polygons_one_by_one([RowPiece(block, 3)], _polygon_form(True, check.dialect), check)
+    fast = _polygons(RowPiece(block, 3), True, Dialect.RTG20)
     if issues:
         assert fast is None
     else:
@@ -222,7 +247,7 @@ def test_fixed_point_numbers_are_strtods_to_the_bit(values: list[float], decimal
     rows_of_three = [values[k : k + 3] for k in range(0, len(values), 3)]
     raw = "".join(indent + " ".join(f"{v:.{decimals}f}" for v in row) + end for row in rows_of_three).encode()
     count = len(raw.split())
-    parsed = rows._fixed_point(raw, count)
+    parsed = vectors._fixed_point(raw, count)
     assert parsed is not None
     assert parsed.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()
 
@@ -231,7 +256,7 @@ def test_fixed_point_numbers_are_strtods_to_the_bit(values: list[float], decimal
 @given(st.text(alphabet="0123456789.-+eE \n", min_size=1, max_size=80))
 def test_fixed_point_takes_only_what_strtod_reads_alike(text: str) -> None:
     raw = (text + "\n").encode()
-    parsed = rows._fixed_point(raw, len(raw.split()))
+    parsed = vectors._fixed_point(raw, len(raw.split()))
     if parsed is not None:
         assert parsed.tobytes() == np.fromstring(raw, dtype=np.float64, sep=" ").tobytes()
 
@@ -243,7 +268,7 @@ def test_a_value_too_large_for_float32_keeps_its_block_float64_without_a_warning
     block = "".join(f"  {i}.5 0.0 1.0\n" for i in range(100)) + "  1e39 0.0 0.0\n"
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        table = rows._decode_block(RowPiece(block, 1), 3, 3, False, np.float32)
+        table = _vectors(RowPiece(block, 1), False, np.float32)
     assert table is not None and table.values.dtype == np.float64 and table.values[100, 0] == 1e39
 
 
@@ -251,7 +276,7 @@ def test_index_counters_past_float32_precision_stay_exact() -> None:
     """Regression: counters were read from the values narrowed to float32, so 16777217
     came out as 16777216 (and RTG307 saw the sequence broken: an error on a good file)."""
     block = "".join(f"{16_777_200 + i} {i}.5 0.0 1.0\n" for i in range(100))
-    table = rows._decode_block(RowPiece(block, 1), 3, 3, True, np.float32)
+    table = _vectors(RowPiece(block, 1), True, np.float32)
     assert table is not None
     assert table.counters.tolist() == [16_777_200 + i for i in range(100)]
     assert table.values.dtype == np.float32
@@ -268,13 +293,13 @@ def test_counted_rows_decode_as_the_token_path(monkeypatch: pytest.MonkeyPatch, 
     the token path gives (or leave the block to it), and the row-by-row path agrees."""
     lines = COUNTED.split("\n")[:-1]
     block = "\n".join(lines[:40] + [row] + lines[40:80]) + ("\n" if final_newline else "")
-    taken = _record(monkeypatch, rows, "_counted_rows")
-    fast = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
-    wide = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float64)  # as the row-by-row path keeps
-    monkeypatch.setattr(rows, "_full_rows", lambda *args, **kwargs: None)
-    general = rows._decode_block(RowPiece(block, 10), 3, 3, True, np.float32)
+    taken = _record(monkeypatch, vectors, "_counted_rows")
+    fast = _vectors(RowPiece(block, 10), True, np.float32)
+    wide = _vectors(RowPiece(block, 10), True, np.float64)  # as the row-by-row path keeps
+    monkeypatch.setattr(vectors, "_full_rows", lambda *args, **kwargs: None)
+    general = _vectors(RowPiece(block, 10), True, np.float32)
     check, issues = _check(block, "VERTEX", "VEC3_ROW")
-    slow = rows._decode_rows_slow([RowPiece(block, 10)], 3, 3, True, check)
+    slow = vectors.rows_one_by_one([RowPiece(block, 10)], _form(True), check)
     if general is None:
         assert fast is None
     else:
@@ -352,9 +377,9 @@ def test_random_tailed_blocks_decode_to_the_bits_of_the_token_path(monkeypatch: 
         block = _random_tailed_block(rng)
         fixed_point += polygons._tail_decimals(block.encode(), np.frombuffer(block.encode(), np.uint8)) is not None
         monkeypatch.setattr(polygons, "_tailed_polygons", real)
-        fast = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        fast = _polygons(RowPiece(block, 3), True, Dialect.RTG18)
         monkeypatch.setattr(polygons, "_tailed_polygons", lambda *args: None)
-        general = polygons._decode_polygon_block(RowPiece(block, 3), True, Dialect.RTG18)
+        general = _polygons(RowPiece(block, 3), True, Dialect.RTG18)
         assert (fast is None) == (general is None), block
         if fast is None or general is None:
             continue
@@ -394,16 +419,16 @@ def test_fixed_point_blocks_decode_as_before(monkeypatch: pytest.MonkeyPatch, ro
     lines = FIXED_ROWS.split("\r\n")[:-1]
     at = {"first": 0, "middle": 150, "last": len(lines)}[where]
     block = "\r\n".join(lines[:at] + [row] + lines[at:]) + "\r\n"
-    taken = _record(monkeypatch, rows, "_fixed_rows")
-    fast = rows._decode_block(RowPiece(block, 4), 3, 3, False, np.float64)
-    monkeypatch.setattr(rows, "_fixed_rows", lambda *args: None)
-    before = rows._decode_block(RowPiece(block, 4), 3, 3, False, np.float64)
+    taken = _record(monkeypatch, vectors, "_fixed_rows")
+    fast = _vectors(RowPiece(block, 4), False, np.float64)
+    monkeypatch.setattr(vectors, "_fixed_rows", lambda *args: None)
+    before = _vectors(RowPiece(block, 4), False, np.float64)
     if taken[0]:
         assert before is not None and fast is not None
         _equal(fast, before)
         assert fast.values.tobytes() == before.values.tobytes()  # negative zeros too
         check, issues = _check(block, "NORMAL", "VEC3_ROW")
-        slow = rows._decode_rows_slow([RowPiece(block, 4)], 3, 3, False, check)
+        slow = vectors.rows_one_by_one([RowPiece(block, 4)], _form(False), check)
         assert not issues
         _equal(fast, slow)
     else:
@@ -419,9 +444,9 @@ def test_fixed_point_blocks_decode_as_before(monkeypatch: pytest.MonkeyPatch, ro
 @given(st.text(alphabet="0123456789.- \t\n", min_size=1, max_size=90), st.sampled_from([1, 2, 3]))
 def test_the_fixed_point_block_path_takes_only_what_the_full_path_reads_alike(text: str, width: int) -> None:
     raw = (text + "\n").encode()
-    fixed = rows._fixed_rows(RowPiece("", 1, False, 0, -1, raw), raw, width, np.float64)
+    fixed = vectors._fixed_rows(RowBlock(RowPiece("", 1, False, 0, -1, raw)), width, np.float64)
     if fixed is not None:
-        full = rows._full_rows(RowPiece("", 1, False, 0, -1, raw), raw, width, np.float64)
+        full = vectors._full_rows(RowPiece("", 1, False, 0, -1, raw), raw, width, np.float64)
         assert full is not None
         _equal(fixed, full)
         assert fixed.values.tobytes() == full.values.tobytes()
@@ -452,9 +477,9 @@ def _edited_fixed_blocks(draw: st.DrawFn) -> bytes:
 @given(_edited_fixed_blocks())
 def test_edited_fixed_point_blocks_decode_as_the_full_path(raw: bytes) -> None:
     piece = RowPiece("", 1, False, 0, -1, raw)
-    fixed = rows._fixed_rows(piece, raw, 3, np.float64)
+    fixed = vectors._fixed_rows(RowBlock(piece), 3, np.float64)
     if fixed is not None:
-        full = rows._full_rows(piece, raw, 3, np.float64)
+        full = vectors._full_rows(piece, raw, 3, np.float64)
         assert full is not None
         _equal(fixed, full)
         assert fixed.values.tobytes() == full.values.tobytes()
@@ -479,9 +504,9 @@ def test_tag_led_polygon_blocks_decode_as_the_marker_path(monkeypatch: pytest.Mo
     at = {"first": 0, "middle": 20, "last": len(lines)}[where]
     block = "\n".join(lines[:at] + [row] + lines[at:]) + "\n"
     taken = _record(monkeypatch, polygons, "_tag_led_polygons")
-    fast = polygons._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    fast = _polygons(RowPiece(block, 3), counters, Dialect.RTG20)
     monkeypatch.setattr(polygons, "_tag_led_polygons", lambda *args: None)
-    markers = polygons._decode_polygon_block(RowPiece(block, 3), counters, Dialect.RTG20)
+    markers = _polygons(RowPiece(block, 3), counters, Dialect.RTG20)
     assert (fast is None) == (markers is None)
     if fast is not None and markers is not None:
         _equal(fast, markers)
@@ -513,11 +538,23 @@ def test_random_maya_blocks_decode_to_the_bits_of_the_marker_path(monkeypatch: p
     for _ in range(300):
         block = _random_maya_block(rng)
         monkeypatch.setattr(polygons, "_tag_led_polygons", real)
-        fast = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+        fast = _polygons(RowPiece(block, 3), False, Dialect.RTG20)
         monkeypatch.setattr(polygons, "_tag_led_polygons", lambda *args: None)
-        markers = polygons._decode_polygon_block(RowPiece(block, 3), False, Dialect.RTG20)
+        markers = _polygons(RowPiece(block, 3), False, Dialect.RTG20)
         assert (fast is None) == (markers is None), block
         if fast is not None and markers is not None:
             _equal(fast, markers)
             taken += real(RowPiece(block, 3), block.encode(), False) is not None
     assert taken > 100, "too few random blocks took the tag-led path"
+
+
+def test_the_routes_docstring_shows_each_kinds_decoders_in_their_order() -> None:
+    """``rtglint/parse/rows/routes.py`` says at a glance which bulk decoders each list kind
+    goes through: what it says is what KINDS declares."""
+    names = {"fixed_point_rows": "fixed-point rows", "full_rows": "full rows", "token_rows": "token scan",
+             "tag_led_polygons": "tag-led", "plain_polygons": "plain", "tailed_polygons": "tailed",
+             "token_polygons": "token scan"}
+    doc = routes.__doc__ or ""
+    for tag, kind in routes.KINDS.items():
+        line = next(line for line in doc.splitlines() if " -> " in line and tag in line.strip().split("  ")[0].split(", "))
+        assert " -> ".join([*(names[d.__name__] for d in kind.blocks), "row by row"]) in line, tag

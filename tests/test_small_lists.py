@@ -1,4 +1,4 @@
-"""Small lists decoded together (``rtglint/parse/small_lists.py``) give each list the table
+"""Small lists decoded together (``rtglint/parse/rows/gathered.py``) give each list the table
 it gets alone, and the same issues.
 
 Every input is built twice: as rtglint builds it (small lists of one kind decoded in one
@@ -18,6 +18,7 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.model.document import Document
 from rtglint.parse import builder as document
+from rtglint.parse.rows import routes
 from rtglint.reading.decode import decode
 from rtglint.reading.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.reading.findings import Issue
@@ -42,12 +43,12 @@ def _sorted_issues(doc: Document) -> Document:
 
 def assert_same_document(data: bytes, dialect: Dialect | None = None) -> None:
     together = _build(data, dialect)
-    saved = document.gatherable
-    document.gatherable = lambda pieces: False  # type: ignore[assignment]
+    saved = routes.gatherable
+    routes.gatherable = lambda pieces, source: False  # type: ignore[assignment]
     try:
         alone = _build(data, dialect)
     finally:
-        document.gatherable = saved  # type: ignore[assignment]
+        routes.gatherable = saved  # type: ignore[assignment]
     if together is None or alone is None:
         assert together is alone
         return
@@ -93,8 +94,8 @@ def _medium_body(rows: int, odd: bytes = b"") -> bytes:
 
 
 def test_lists_of_a_few_kilobytes_keep_the_dtype_they_get_alone():
-    from rtglint.parse.rows.numeric import SMALL
-    from rtglint.parse.rows.small_lists import GATHER_BELOW
+    from rtglint.parse.rows.gathered import GATHER_BELOW
+    from rtglint.parse.rows.routes import SMALL
 
     body = _medium_body(120)
     assert SMALL < body.index(b"TEXCOORD") < GATHER_BELOW  # the VERTEX list: gathered, not small
@@ -117,14 +118,14 @@ def test_a_value_float32_cannot_hold_among_gathered_lists():
 
 
 def test_the_lists_of_a_kind_are_joined_in_blocks_of_at_most_joined_characters(monkeypatch):
-    from rtglint.parse.rows import small_lists
+    from rtglint.parse.rows import gathered
 
     body = (b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\n"
             b"POLYGON\n3 v 0 1 2 n 0 1 2\n")
     bad = b"VERTEX\n0 0 0\n1 x 0\n0 1 0\nPOLYGON\n3 v 0 1 q\n"
     data = _objects([body] * 40 + [bad] + [body] * 40)
     whole = _build(data, None)
-    monkeypatch.setattr(small_lists, "JOINED", 100)  # a few lists a block
+    monkeypatch.setattr(gathered, "JOINED", 100)  # a few lists a block
     assert_same_document(data)
     doc = _build(data, None)
     assert doc is not None and whole is not None

@@ -1,11 +1,12 @@
 """Build the :class:`~rtglint.model.document.Document` from the parse: no Lark type passes
-this module. Tokens become model records with spans; bulk row tokens are decoded by
-:mod:`rtglint.parse.rows.numeric`; numbers that do not fit become RTG106 issues."""
+this module. Tokens become model records with spans; the rows of each list are handed to
+:class:`rtglint.parse.rows.routes.DocumentLists`, which sends each on its route to its
+decoders; numbers that do not fit become RTG106 issues."""
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from typing import TypeVar
 
 from lark import Token, Tree
@@ -41,10 +42,9 @@ from rtglint.model.document import (
 from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse.grammars import row_pattern
 from rtglint.parse.recovery import ParseResult, parse_text, token_span
-from rtglint.parse.rows import forked_chunks as split
-from rtglint.parse.rows.forked_lists import Deferred, SharedLists, size_of
-from rtglint.parse.rows.numeric import INT32_MAX, RowCheck, RowPiece
-from rtglint.parse.rows.small_lists import Pending, SmallLists, gatherable
+from rtglint.parse.rows.numbers import INT32_MAX
+from rtglint.parse.rows.pieces import RowCheck, RowPiece, Waiting
+from rtglint.parse.rows.routes import DocumentLists
 from rtglint.parse.stream_columns import StreamColumns
 from rtglint.parse.whole_objects import BLOCK, ListText, ObjectText, UsesText, take_objects
 from rtglint.reading.dialect import Dialect, Profile
@@ -54,7 +54,8 @@ from rtglint.support.records import record
 
 T = TypeVar("T")
 _NUMBER = re.compile(r"[^ \t\r\n]+")
-_ROW_WIDTH = {"vertex_list": 3, "normal_list": 3, "texcoord_list": 2, "color_list": 3}
+_LIST_TAG = {"vertex_list": "VERTEX", "normal_list": "NORMAL", "texcoord_list": "TEXCOORD",
+             "color_list": "COLOR", "polygon_list": "POLYGON"}
 _ROW_TERMINAL = {"vertex_list": "VEC3_ROW", "normal_list": "VEC3_ROW", "texcoord_list": "VEC2_ROW",
                  "color_list": "COLOR_ROW", "polygon_list": "POLYGON_ROW"}
 
@@ -75,11 +76,11 @@ def parse_document(source: SourceText, dialect: Dialect, profile: Profile | None
 
 @record
 class _ObjectParts:
-    """An object section whose small lists are decoded with the document's others
-    (:mod:`rtglint.parse.rows.small_lists`): built once their tables are there."""
+    """An object section whose lists may wait to be decoded with the document's others
+    (:mod:`rtglint.parse.rows.routes`): built once their tables are there."""
 
-    lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]]
-    polygon: tuple[Word, PolygonList | Pending | Deferred] | None
+    lists: dict[str, tuple[Word, Word | None, Waiting]]
+    polygon: tuple[Word, Waiting] | None
     start: Word
     name: Word | None
     counters: tuple[ObjectCounter, ...]
@@ -108,8 +109,8 @@ class _ObjectParts:
         )
 
 
-def _table(table: object, kind: type[T]) -> T | RowCut:
-    found = table.table if isinstance(table, (Pending, Deferred)) else table
+def _table(waiting: Waiting, kind: type[T]) -> T | RowCut:
+    found = waiting.table
     assert isinstance(found, (kind, RowCut))
     return found
 
@@ -129,9 +130,8 @@ class _Builder:
         self.selections: list[SelectionLine] = []
         self.material_lists: list[MaterialList] = []
         self.hierarchy_lists: list[HierarchyList] = []
-        self.objects: list[_ObjectParts] = []  # sections waiting for their small lists
-        self.small = SmallLists(dialect)
-        self.shared = SharedLists()
+        self.objects: list[_ObjectParts] = []  # sections waiting for their lists' tables
+        self.lists = DocumentLists()
         self.checks: dict[tuple[str, str], RowCheck] = {}
         self.texture_tables: list[TextureTable] = []
         self.animation_lists: list[AnimationList] = []
@@ -221,13 +221,12 @@ class _Builder:
                 elif section.type == BLOCK:  # objects read whole (rtglint.parse.whole_objects)
                     for text in take_objects(section):
                         self.object_text(text)
-        self.small.decode()
-        self.shared.decode()
+        self.lists.decode()
         objects = tuple(parts.build() for parts in self.objects)
         derived: dict[str, object] = {
             f"joined:{name}": tuple((whole, tuple(objects[p.owner] for p in lists), starts)
                                     for whole, lists, starts in joined)
-            for name, joined in self.small.joined.items()
+            for name, joined in self.lists.joined.items()
         }
         return Document(
             derived=derived,
@@ -390,8 +389,8 @@ class _Builder:
         """An object section from its words and rows (read whole or token by token)."""
         index = len(self.objects)
         path = pointer("objects", index)
-        lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]] = {}
-        polygon: tuple[Word, PolygonList | Pending | Deferred] | None = None
+        lists: dict[str, tuple[Word, Word | None, Waiting]] = {}
+        polygon: tuple[Word, Waiting] | None = None
         counters_on = self.flag_on("SHOW_INDEX_COUNTERS")
         for listed in text.lists:
             kind, tag, pieces = listed.kind, listed.tag, listed.pieces
@@ -400,19 +399,13 @@ class _Builder:
                     self.duplicate_list(tag, polygon[0], path)
                     continue
                 check = self.row_check(kind, tag.text)
-                polygon = (tag, self.small.polygons(pieces[0], counters_on, check, index) if gatherable(pieces)
-                           else self.big_list(pieces, check, 0, 0, counters_on))
+                polygon = (tag, self.lists.add("POLYGON", pieces, check, counters_on, index))
                 continue
             if kind in lists:
                 self.duplicate_list(tag, lists[kind][0], path)
                 continue
-            width = _ROW_WIDTH[kind]
-            max_width = 4 if kind == "color_list" else width
             check = self.row_check(kind, tag.text)
-            table = (self.small.rows(kind.removesuffix("_list"), pieces[0], width, max_width, counters_on, check,
-                                     index) if gatherable(pieces)
-                     else self.big_list(pieces, check, width, max_width, counters_on))
-            lists[kind] = (tag, listed.space, table)
+            lists[kind] = (tag, listed.space, self.lists.add(_LIST_TAG[kind], pieces, check, counters_on, index))
         uses = None
         if text.uses is not None:
             uses = UsesMaterial(text.uses.tag, self.count_of(text.uses.index), text.uses.name)
@@ -428,16 +421,6 @@ class _Builder:
             pointer=path,
             index=index,
         ))
-
-    def big_list(self, pieces: Sequence[RowPiece], check: RowCheck, width: int, max_width: int,
-                 counters_on: bool) -> RowTable | PolygonList | Deferred:
-        """A list that is not small: decoded now if it is big enough to be split on its own,
-        else left to :class:`SharedLists` (``width`` 0: POLYGON)."""
-        deferred = Deferred(pieces, check, width, max_width, counters_on, size_of(pieces, check))
-        if deferred.size >= split.SPLIT_AT:
-            return deferred.decode()
-        self.shared.add(deferred)
-        return deferred
 
     def row_check(self, kind: str, tag: str) -> RowCheck:
         """What the rows of a ``kind`` list must look like (one per kind and tag: the same

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 from rtglint.model.document import Word
 from rtglint.parse import lark_hooks
 from rtglint.parse.grammars import rows_at
-from rtglint.parse.rows.numeric import RowPiece
+from rtglint.parse.rows.pieces import RowPiece
 from rtglint.reading.source import Span
 from rtglint.support.records import record
 

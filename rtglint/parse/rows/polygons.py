@@ -1,17 +1,19 @@
-"""Decode POLYGON lists into :class:`rtglint.model.rows.PolygonList` arrays, checking every
-row against ``POLYGON_ROW``: ``[index] [num_verts] v … [n …] [t …] [N x y z] [T k] [C r g b]``.
+"""POLYGON rows decoded into :class:`~rtglint.model.rows.PolygonList` arrays, every row
+checked against ``POLYGON_ROW``: ``[index] [num_verts] v … [n …] [t …] [N x y z] [T k] [C r g b]``.
 
-A block (a chunk of a list's rows) is decoded in bulk by the cheapest path that takes it,
-each giving exactly what the next one would:
+The bulk decoders, which :mod:`rtglint.parse.rows.routes` tries in this order on a block of
+rows, each giving exactly what the next would give or declining (None):
 
-* *plain* blocks (digits, blanks and the tags ``v``, ``n`` and ``t``: Maya's rows) in one
-  integer parse, the tags and line ends turned into markers (:func:`_plain_polygons`);
-* blocks *with tails* (``N``, ``T``, ``C``, ``RGB``) the same way with digit-only markers,
-  their real numbers read as fixed-point integers where they all are (:func:`_tailed_polygons`);
-* any other well-formed block token by token with numpy (:func:`_decode_polygon_block`);
+* :func:`tag_led_polygons`: every line a row that starts with ``v`` and holds ``n`` and
+  ``t`` at most once, in order (what Maya writes), in one integer parse with the tags blanked;
+* :func:`plain_polygons`: digits, blanks and the tags ``v``, ``n`` and ``t`` only, in one
+  integer parse, the tags and line ends turned into markers;
+* :func:`tailed_polygons`: rows with tails (``N``, ``T``, ``C``, ``RGB``) the same way with
+  digit-only markers, their real numbers read as fixed-point integers where they all are;
+* :func:`token_polygons`: any other well-formed block, token by token with numpy.
 
-and a block none of them takes row by row (:func:`_decode_polygons_slow`), where every bad
-row is reported at its token (the generic machinery is :mod:`rtglint.parse.rows.numeric`).
+A block they all decline is decoded row by row (:func:`polygons_one_by_one`), where every
+bad row is reported at its token.
 """
 
 from __future__ import annotations
@@ -22,29 +24,25 @@ from dataclasses import fields
 import numpy as np
 
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList
-from rtglint.parse.rows import forked_chunks as split
-from rtglint.parse.rows.numeric import (
-    _FRACTION_BYTES,
-    _POWERS_OF_TEN,
+from rtglint.parse.rows import block_tokens as bulk
+from rtglint.parse.rows.columns import Column, add_columns, constant, is_constant, line_numbers
+from rtglint.parse.rows.numbers import (
+    FRACTION_BYTES,
     INT32_MAX,
+    POWERS_OF_TEN,
+    decimals_of,
+    fromstring,
+    fromstring_integers,
+)
+from rtglint.parse.rows.pieces import (
     IssueSink,
+    RowBlock,
     RowCheck,
+    RowForm,
     RowPiece,
-    _add_columns,
-    _Column,
-    _constant,
-    _decimals,
-    _decoded,
-    _fromstring,
-    _fromstring_integers,
-    _invalid_number,
-    _is_constant,
-    _line_numbers,
-    bulk,
-    from_file,
+    invalid_number,
 )
 from rtglint.reading.dialect import Dialect
-from rtglint.reading.file_bytes import trim_heap
 from rtglint.reading.source import SourceText
 from rtglint.support.records import record
 
@@ -53,11 +51,124 @@ _POLYGON_BYTES = bulk.byte_table(b"0123456789.+-eE \t\r\nvntNTCRGB")
 _NUMBER_START = bulk.byte_table(b"0123456789.+-")
 
 
-def _has_fraction_char(raw: bytes) -> bool:
-    return b"." in raw or b"e" in raw or b"E" in raw
+# --- the bulk decoders, in the order they are tried ------------------------------------------
+def tag_led_polygons(block: RowBlock, form: RowForm) -> PolygonList | None:
+    """Maya's rows, every line led by ``v`` (:func:`_tag_led_polygons`); rows with integers
+    before ``v``, as PowerAnimator writes them, never are."""
+    if block.raw[:1] != b"v":
+        return None
+    return _tag_led_polygons(block.piece, block.raw, form.counters_on)
 
 
-# --- polygons -----------------------------------------------------------------------------------
+def plain_polygons(block: RowBlock, form: RowForm) -> PolygonList | None:
+    """Digits, blanks and the tags ``v``, ``n`` and ``t`` only (:func:`_plain_polygons`)."""
+    if not block.only(_PLAIN_POLYGON):
+        return None
+    return _plain_polygons(block.piece, block.raw, form.counters_on)
+
+
+def tailed_polygons(block: RowBlock, form: RowForm) -> PolygonList | None:
+    """Rows with tails, real numbers among them (:func:`_tailed_polygons`); not a plain
+    block (:func:`plain_polygons`'s), nor one with a byte no polygon row holds."""
+    if block.only(_PLAIN_POLYGON) or not block.only(_ALL_POLYGON):
+        return None
+    return _tailed_polygons(block.piece, block.raw, form.counters_on, form.dialect)
+
+
+def token_polygons(block: RowBlock, form: RowForm) -> PolygonList | None:
+    """Any block of well-formed rows, token by token; None when any row needs a closer look
+    (then the row-by-row path checks and reports row by row)."""
+    if not (block.only(_PLAIN_POLYGON) or block.only(_ALL_POLYGON)):
+        return None  # a byte no polygon row holds
+    piece, raw, counters_on, dialect = block.piece, block.raw, form.counters_on, form.dialect
+    tokens = bulk.scan(raw)
+    rows = int(tokens.per_row.size)
+    if rows == 0:
+        return None
+    data = tokens.data
+    length = tokens.lengths()
+    head = tokens.first_bytes()
+    kind = np.where(length == 1, _TAG_KIND[head], -1)
+    rgb = (length == 3) & (head == ord("R"))
+    if rgb.any():
+        at = tokens.starts[rgb]
+        rgb_ok = (data[at + 1] == ord("G")) & (data[at + 2] == ord("B"))
+        if not rgb_ok.all():
+            return None
+        kind[rgb] = _COLOR
+    is_tag = kind >= 0
+    if len(raw) - len(raw.translate(None, _TAG_LETTERS)) != int(length[is_tag].sum()):
+        return None  # a tag letter inside a number ("2n"), which the parse below would drop
+    if dialect is not Dialect.RTG18 and (is_tag & (kind >= _TEXTURE)).any():
+        return None  # rtg18 tails in another dialect: RTG407, row by row
+    # every other token is a number that must start like one
+    if not _NUMBER_START[head[~is_tag]].all():
+        return None
+    index = np.arange(tokens.count)
+    last_tag = np.maximum.accumulate(np.where(is_tag, index, -1))
+    row_first = tokens.first[tokens.row_of]
+    group = np.where(last_tag >= row_first, kind[np.maximum(last_tag, 0)], _LEAD)
+    group[is_tag] = -1
+    # each tag at most once per row, v present, tags in the manual's order
+    tag_rows = tokens.row_of[is_tag]
+    tag_kinds = kind[is_tag]
+    seen = np.bincount(tag_rows * 7 + tag_kinds, minlength=rows * 7).reshape(rows, 7)
+    if (seen > 1).any() or (seen[:, _V] != 1).any():
+        return None
+    same_row = tag_rows[1:] == tag_rows[:-1]
+    ordered = tag_kinds[1:] > tag_kinds[:-1]
+    colour_first = (tag_kinds[:-1] == _COLOR) & (tag_kinds[1:] == _TEXTURE)
+    if (same_row & ~(ordered | colour_first)).any():
+        return None
+    number = ~is_tag
+    counts = np.bincount(tokens.row_of[number] * 7 + group[number], minlength=rows * 7).reshape(rows, 7)
+    if (counts[:, _LEAD] > 2).any():
+        return None
+    for tag, need in ((_NORMAL, 3), (_TEXTURE, 1), (_COLOR, 3)):
+        if ((seen[:, tag] == 1) & (counts[:, tag] != need)).any():
+            return None
+    integral = number & (group != _NORMAL) & (group != _COLOR)
+    if _has_fraction_char(raw) and bulk.token_flags(tokens, FRACTION_BYTES)[integral].any():
+        return None  # (a block without '.', 'e' or 'E' anywhere needs no look at each token)
+    cleaned = raw.translate(_TAGS_TO_SPACE)
+    if (seen[:, _NORMAL] | seen[:, _COLOR]).any():
+        numbers = fromstring(cleaned)
+    else:  # integers only (checked above): the integer parser is four times as fast
+        if ((length == 1) & ((head == ord("+")) | (head == ord("-")))).any():
+            return None  # a lone sign, read as the sign of the next number (and a count short)
+        numbers = fromstring_integers(cleaned)
+    if numbers is None or numbers.size != int(number.sum()):
+        return None
+    values = np.zeros(tokens.count, dtype=numbers.dtype)
+    values[number] = numbers
+    if (np.abs(values[integral]) > INT32_MAX).any():
+        return None  # RTG106, row by row
+    return _polygons_from_tokens(piece, _Layout.of(tokens), group, values, seen, counts, counters_on, tokens)
+
+
+# --- row by row -----------------------------------------------------------------------------
+def polygons_one_by_one(pieces: Sequence[RowPiece], form: RowForm, check: RowCheck) -> PolygonList:
+    """Every row matched against ``POLYGON_ROW``, a bad one reported and kept as an invalid
+    placeholder row."""
+    counters_on = form.counters_on
+    columns = _PolygonColumns()
+    for piece in pieces:
+        if piece.bad:
+            columns.add(piece.line, False, (), counters_on, {}, None, None, None, 0)
+            continue
+        for line, tokens in check.rows(piece):
+            if tokens is None:
+                columns.add(line, False, (), counters_on, {}, None, None, None, 0)
+            else:
+                _decode_polygon_row(tokens, line, counters_on, columns, check.source, check.report)
+    return columns.build()
+
+
+def no_polygons(form: RowForm) -> PolygonList:
+    """The table of a POLYGON list without rows."""
+    return _PolygonColumns().build()
+
+
 class _PolygonColumns:
     """Column lists while decoding; turned into arrays once."""
 
@@ -150,43 +261,7 @@ def _leading(lead: Sequence[int], counters_on: bool) -> tuple[int | None, int | 
     return None, None
 
 
-def decode_polygons(
-    pieces: Sequence[RowPiece],
-    *,
-    counters_on: bool,
-    check: RowCheck,
-) -> PolygonList:
-    """Rows of a POLYGON list: ``[index] [num_verts] v … [n …] [t …] [N x y z] [T k] [C r g b]``."""
-    first: PolygonList | None = None
-    merged: _PolygonMerge | None = None
-    pieces = from_file(pieces, check.source)
-    total = sum(p.stop - p.start for p in pieces)
-    done = 0
-
-    def fast(piece: RowPiece) -> PolygonList | None:
-        return _decode_polygon_block(piece, counters_on, check.dialect)
-
-    for piece, decoded, size in _decoded(pieces, fast):
-        done += size
-        part = decoded if decoded is not None else _decode_polygons_slow([piece], counters_on, check)
-        if first is None:
-            first = part
-            continue
-        if merged is None:
-            merged = _PolygonMerge()
-            merged.add(first, total / done)
-        merged.add(part, total / done)
-    if first is None:
-        return _PolygonColumns().build()
-    if merged is None:
-        return first
-    del first
-    polygons = merged.result()
-    if total >= split.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
-        trim_heap()
-    return polygons
-
-
+# --- putting a list's chunks together -------------------------------------------------------
 def _shared(array: np.ndarray, groups: dict[str, IndexGroup], field: str) -> np.ndarray:
     """``array``, or the equal array of another group: Maya writes as many ``n`` and ``t``
     indices as ``v`` ones (one offsets array serves the three), and ``t`` indices are often
@@ -204,7 +279,7 @@ def _offsets(start: np.ndarray, last: int | None = None) -> np.ndarray:
     last = int(start[-1]) if last is None and start.size else (last or 0)
     if last <= INT32_MAX and start.dtype != np.int32:
         start = start.astype(np.int32)
-    return _constant(start)
+    return constant(start)
 
 
 def _indices(values: np.ndarray) -> np.ndarray:
@@ -218,21 +293,21 @@ def _indices(values: np.ndarray) -> np.ndarray:
 _PLAIN_COLUMNS = tuple(f.name for f in fields(PolygonList) if f.name not in ("v", "n", "t"))
 
 
-class _PolygonMerge:
-    """The chunks of one POLYGON list put together column by column (:class:`_Column`)."""
+class PolygonMerge:
+    """The chunks of one POLYGON list put together column by column (:class:`Column`)."""
 
     def __init__(self) -> None:
-        self.columns = {name: _Column() for name in _PLAIN_COLUMNS}
-        self.groups = {letter: (_Column(), _Column(), _Column()) for letter in "vnt"}
+        self.columns = {name: Column() for name in _PLAIN_COLUMNS}
+        self.groups = {letter: (Column(), Column(), Column()) for letter in "vnt"}
         self.entries = dict.fromkeys("vnt", 0)
 
     def add(self, part: PolygonList, scale: float) -> None:
-        _add_columns(self.columns, part, scale)
+        add_columns(self.columns, part, scale)
         for letter, (index, start, present) in self.groups.items():
             group = part.group(letter)
             index.add(group.index, scale)
             offsets = group.start[:-1]
-            if _is_constant(offsets):
+            if is_constant(offsets):
                 offsets = np.broadcast_to(np.int64(int(offsets[0]) + self.entries[letter]), offsets.shape)
             else:
                 offsets = offsets.astype(np.int64) + self.entries[letter]
@@ -252,18 +327,9 @@ class _PolygonMerge:
         return PolygonList(**{name: column.result() for name, column in self.columns.items()}, **groups)
 
 
-def _decode_polygons_slow(pieces: Sequence[RowPiece], counters_on: bool, check: RowCheck) -> PolygonList:
-    columns = _PolygonColumns()
-    for piece in pieces:
-        if piece.bad:
-            columns.add(piece.line, False, (), counters_on, {}, None, None, None, 0)
-            continue
-        for line, tokens in check.rows(piece):
-            if tokens is None:
-                columns.add(line, False, (), counters_on, {}, None, None, None, 0)
-            else:
-                _decode_polygon_row(tokens, line, counters_on, columns, check.source, check.report)
-    return columns.build()
+# --- the token path ---------------------------------------------------------------------------
+def _has_fraction_char(raw: bytes) -> bool:
+    return b"." in raw or b"e" in raw or b"E" in raw
 
 
 # token kinds of a polygon row, in the order the manual writes the groups
@@ -272,85 +338,6 @@ _TAG_KIND = np.full(256, -1, dtype=np.int64)
 for _char, _kind in ((b"v", _V), (b"n", _N), (b"t", _T), (b"N", _NORMAL), (b"T", _TEXTURE), (b"C", _COLOR)):
     _TAG_KIND[_char[0]] = _kind
 _ALL_POLYGON = bytes(b for b in range(256) if _POLYGON_BYTES[b])
-
-
-def _decode_polygon_block(piece: RowPiece, counters_on: bool, dialect: Dialect) -> PolygonList | None:
-    """All polygons of a block in one go, or None when any row needs a closer look (then
-    the slow path checks and reports row by row)."""
-    raw = piece.raw()
-    if raw[:1] == b"v":  # (rows with integers before v, as PowerAnimator writes them, never are)
-        led = _tag_led_polygons(piece, raw, counters_on)
-        if led is not None:
-            return led
-    plain = not raw.translate(None, _PLAIN_POLYGON)
-    if not plain and raw.translate(None, _ALL_POLYGON):
-        return None
-    found = _plain_polygons(piece, raw, counters_on) if plain else _tailed_polygons(piece, raw, counters_on, dialect)
-    if found is not None:
-        return found
-    tokens = bulk.scan(raw)
-    rows = int(tokens.per_row.size)
-    if rows == 0:
-        return None
-    data = tokens.data
-    length = tokens.lengths()
-    head = tokens.first_bytes()
-    kind = np.where(length == 1, _TAG_KIND[head], -1)
-    rgb = (length == 3) & (head == ord("R"))
-    if rgb.any():
-        at = tokens.starts[rgb]
-        rgb_ok = (data[at + 1] == ord("G")) & (data[at + 2] == ord("B"))
-        if not rgb_ok.all():
-            return None
-        kind[rgb] = _COLOR
-    is_tag = kind >= 0
-    if len(raw) - len(raw.translate(None, _TAG_LETTERS)) != int(length[is_tag].sum()):
-        return None  # a tag letter inside a number ("2n"), which the parse below would drop
-    if dialect is not Dialect.RTG18 and (is_tag & (kind >= _TEXTURE)).any():
-        return None  # rtg18 tails in another dialect: RTG407, row by row
-    # every other token is a number that must start like one
-    if not _NUMBER_START[head[~is_tag]].all():
-        return None
-    index = np.arange(tokens.count)
-    last_tag = np.maximum.accumulate(np.where(is_tag, index, -1))
-    row_first = tokens.first[tokens.row_of]
-    group = np.where(last_tag >= row_first, kind[np.maximum(last_tag, 0)], _LEAD)
-    group[is_tag] = -1
-    # each tag at most once per row, v present, tags in the manual's order
-    tag_rows = tokens.row_of[is_tag]
-    tag_kinds = kind[is_tag]
-    seen = np.bincount(tag_rows * 7 + tag_kinds, minlength=rows * 7).reshape(rows, 7)
-    if (seen > 1).any() or (seen[:, _V] != 1).any():
-        return None
-    same_row = tag_rows[1:] == tag_rows[:-1]
-    ordered = tag_kinds[1:] > tag_kinds[:-1]
-    colour_first = (tag_kinds[:-1] == _COLOR) & (tag_kinds[1:] == _TEXTURE)
-    if (same_row & ~(ordered | colour_first)).any():
-        return None
-    number = ~is_tag
-    counts = np.bincount(tokens.row_of[number] * 7 + group[number], minlength=rows * 7).reshape(rows, 7)
-    if (counts[:, _LEAD] > 2).any():
-        return None
-    for tag, need in ((_NORMAL, 3), (_TEXTURE, 1), (_COLOR, 3)):
-        if ((seen[:, tag] == 1) & (counts[:, tag] != need)).any():
-            return None
-    integral = number & (group != _NORMAL) & (group != _COLOR)
-    if _has_fraction_char(raw) and bulk.token_flags(tokens, _FRACTION_BYTES)[integral].any():
-        return None  # (a block without '.', 'e' or 'E' anywhere needs no look at each token)
-    cleaned = raw.translate(_TAGS_TO_SPACE)
-    if (seen[:, _NORMAL] | seen[:, _COLOR]).any():
-        numbers = _fromstring(cleaned)
-    else:  # integers only (checked above): the integer parser is four times as fast
-        if ((length == 1) & ((head == ord("+")) | (head == ord("-")))).any():
-            return None  # a lone sign, read as the sign of the next number (and a count short)
-        numbers = _fromstring_integers(cleaned)
-    if numbers is None or numbers.size != int(number.sum()):
-        return None
-    values = np.zeros(tokens.count, dtype=numbers.dtype)
-    values[number] = numbers
-    if (np.abs(values[integral]) > INT32_MAX).any():
-        return None  # RTG106, row by row
-    return _polygons_from_tokens(piece, _Layout.of(tokens), group, values, seen, counts, counters_on, tokens)
 
 
 _TAG_LETTERS = b"vntNTCRGB"
@@ -406,7 +393,7 @@ def _tag_led_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> Polygon
     starts = bulk.token_starts(data)
     # the tokens from each tag (a token of its own: checked) up to the next: the tag and its integers
     sizes = np.add.reduceat(starts.view(np.uint8), letters, dtype=np.int32).astype(np.int64) - 1
-    values = _fromstring_integers(raw.translate(_LED_TEXT))
+    values = fromstring_integers(raw.translate(_LED_TEXT))
     if values is None or values.size != int(sizes.sum()):
         return None  # a byte no plain block holds (never expected else: a token of digits is one integer)
     per_row = np.bincount(row_of, weights=sizes, minlength=rows).astype(np.int64)
@@ -442,7 +429,7 @@ def _plain_polygons(piece: RowPiece, raw: bytes, counters_on: bool) -> PolygonLi
         text = text.replace(old, new)
     if data[-1] != 10:
         text += b" -9"  # the last line ends too
-    values = _fromstring_integers(text)
+    values = fromstring_integers(text)
     if values is None:
         return None
     tokens = int(np.count_nonzero(bulk.token_starts(data)))
@@ -463,7 +450,7 @@ def _marked_values(raw: bytes, data: np.ndarray, integers: bool) -> np.ndarray |
         text = text.replace(old, new)
     if data[-1] != 10:
         text += b" 1000000009"  # the last line ends too
-    return _fromstring_integers(text) if integers else _fromstring(text)
+    return fromstring_integers(text) if integers else fromstring(text)
 
 
 def _tail_decimals(raw: bytes, data: np.ndarray) -> int | None:
@@ -472,7 +459,7 @@ def _tail_decimals(raw: bytes, data: np.ndarray) -> int | None:
     if b"e" in raw or b"E" in raw:
         return None
     dots = np.flatnonzero(data == 46)
-    return _decimals(data, dots) if dots.size else 0
+    return decimals_of(data, dots) if dots.size else 0
 
 
 def _real_numbers(data: np.ndarray, values: np.ndarray, starts: np.ndarray, newlines: np.ndarray,
@@ -492,7 +479,7 @@ def _real_numbers(data: np.ndarray, values: np.ndarray, starts: np.ndarray, newl
         at = value_of(dots)
         if int(np.abs(values[at]).max()) >= 1 << 53:
             return None
-        out[at] = values[at] / _POWERS_OF_TEN[decimals]
+        out[at] = values[at] / POWERS_OF_TEN[decimals]
     minus = np.flatnonzero(data == 45)
     if minus.size:
         at = value_of(minus)
@@ -681,7 +668,7 @@ def _polygons_from_tokens(
         start = np.zeros(rows + 1, dtype=np.int64)
         np.cumsum(counts[:, kind], out=start[1:])
         return IndexGroup(index=_indices(values[mask]), start=_offsets(start),
-                          present=_constant(seen[:, kind] == 1))
+                          present=constant(seen[:, kind] == 1))
 
     def per_row(kind: int, width: int) -> np.ndarray:
         mask = group == kind
@@ -714,22 +701,22 @@ def _polygons_from_tokens(
         if both.any():
             tail_order[both] = _colour_before_texture(tokens, group, row_of, rows)[both]
     return PolygonList(
-        lines=_line_numbers(piece.line, layout.lines),
+        lines=line_numbers(piece.line, layout.lines),
         valid=np.broadcast_to(np.True_, (rows,)),
-        has_counter=_constant(has_counter),
-        counters=_constant(counters),
-        num_verts=_constant(num_verts),
-        lead=_constant(lead),
+        has_counter=constant(has_counter),
+        counters=constant(counters),
+        num_verts=constant(num_verts),
+        lead=constant(lead),
         v=csr(_V),
         n=csr(_N),
         t=csr(_T),
-        has_normal=_constant(seen[:, _NORMAL] == 1),
+        has_normal=constant(seen[:, _NORMAL] == 1),
         normal=per_row(_NORMAL, 3),
-        has_texture=_constant(seen[:, _TEXTURE] == 1),
-        texture=_constant(texture),
-        color_tag=_constant(colour_tag),
+        has_texture=constant(seen[:, _TEXTURE] == 1),
+        texture=constant(texture),
+        color_tag=constant(colour_tag),
         color=per_row(_COLOR, 3),
-        tail_order=_constant(tail_order),
+        tail_order=constant(tail_order),
     )
 
 
@@ -772,7 +759,7 @@ def _decode_polygon_row(
         value = int(tokens[position])
         if abs(value) > INT32_MAX:
             valid = False
-            report(_invalid_number(source, line, position,
+            report(invalid_number(source, line, position,
                                    f"the index {tokens[position]} does not fit in 32 bits"))
             return 0
         return value
