@@ -150,7 +150,7 @@ def _lint_bytes(
         diagnostics.extend(_stamp_issue(issue, options) for issue in document.issues)
         context = RuleContext(dialect=dialect, profile=profile, resources=resources)
         rules = [rule for rule in checks_for(dialect) if options.selection.enabled(rule)]
-        for rule, found in _checked(rules, document, context, shared=len(data) >= SHARE_RULES_AT):
+        for rule, found in _rule_findings(rules, document, context, share_out=len(data) >= SHARE_RULES_AT):
             try:
                 for finding in found if found is not None else _check(rule, document, context):
                     diagnostics.append(stamp(rule, finding, options))
@@ -175,36 +175,21 @@ def _check(rule: Rule, document: Document, context: RuleContext) -> Iterator[Fin
     return rule.check(document, context)
 
 
-def _checked(rules: Sequence[Rule], document: Document, context: RuleContext, *, shared: bool
-             ) -> Iterator[tuple[Rule, list[Finding] | None]]:
-    """Each rule with its findings (None: run it here, as the iteration reaches it). For a
-    big file the rules are shared out with a forked child (:func:`rtglint.support.forking.share`):
-    it runs rules from the end of the list and sends their findings back; a rule that fails
-    there (or every rule, where no child can be had) is run here, where its error is
-    reported."""
-    if not shared or len(rules) < 2:
+def _rule_findings(rules: Sequence[Rule], document: Document, context: RuleContext, *, share_out: bool
+                   ) -> Iterator[tuple[Rule, list[Finding] | None]]:
+    """Each rule, in registry order, with the findings a forked child found for it, or None:
+    run it here, as the iteration reaches it. With ``share_out`` (a big file) the rules are
+    shared out with a forked child (:func:`rtglint.support.forking.share`): this process
+    takes them from the front, the child from the back, each as fast as it goes; a rule
+    that fails there (or every rule, where no child can be had) is run here, where its
+    error is reported."""
+    if not share_out or len(rules) < 2:
         for rule in rules:
             yield rule, None
         return
-    order = _balanced(rules)
-    with closing(forking.share(len(order), lambda k: list(_check(order[k], document, context)))) as found:
+    with closing(forking.share(len(rules), lambda k: list(_check(rules[k], document, context)))) as found:
         for k, findings in found:
-            yield order[k], findings
-
-
-# The rules that cost the most on a big file, costliest first (measured on the 1M-polygon
-# Maya file: RTG601 sorts every polygon's indices, RTG603 measures every normal, ...).
-_COSTLY = ("RTG601", "RTG603", "RTG605", "RTG604", "RTG208", "RTG301", "RTG405", "RTG302", "RTG303")
-
-
-def _balanced(rules: Sequence[Rule]) -> list[Rule]:
-    """The rules in the order two processes share them best, one from each end: the costly
-    ones at the two ends, taken first, alternately, and the cheap ones in the middle, where
-    the two meet (the report is sorted afterwards: the order changes nothing in it)."""
-    rank = {code: k for k, code in enumerate(_COSTLY)}
-    costly = sorted((rule for rule in rules if rule.code in rank), key=lambda rule: rank[rule.code])
-    cheap = [rule for rule in rules if rule.code not in rank]
-    return costly[0::2] + cheap + costly[1::2][::-1]
+            yield rules[k], findings
 
 
 def _stamp_issue(issue: Issue, options: LintOptions) -> Diagnostic:
