@@ -2,8 +2,10 @@
 included) without a copy, and sends back what it made through a pipe, numpy arrays raw
 (pickle protocol 5, the buffers after the pickle, never inside it).
 
-Forking is only safe while this process runs no other thread (:func:`usable`): a lock
-another thread holds at the fork stays held for ever in the child.
+:func:`usable` alone decides whether a child may be forked, and every forked path asks it
+(the engine's rules, the reading pass, the row decoders): on Linux only, the platform these
+paths are tested on, and only while this process runs no other thread. Elsewhere, and
+whenever it says no, the work is done in this process, with the same result.
 """
 
 from __future__ import annotations
@@ -23,16 +25,19 @@ LOST = (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeE
 
 
 def usable() -> bool:
-    return hasattr(os, "fork") and threading.active_count() == 1
+    """Whether a child may be forked now. Only on Linux, where the forked paths are tested:
+    on macOS the system's libraries are not safe to use in a forked child (Python's own
+    :mod:`multiprocessing` stopped forking there) and Windows has no fork. Only while this
+    process runs no other thread: a lock another thread holds at the fork stays held for
+    ever in the child."""
+    return sys.platform.startswith("linux") and threading.active_count() == 1
 
 
 def start_child(parent: int) -> None:
     """What a forked child does first: end at once on Ctrl-C (quietly, SIGINT's default)
-    and, on Linux, be killed by the kernel when ``parent`` dies (PR_SET_PDEATHSIG), so that
-    a SIGTERM or SIGKILL of the parent leaves no child working on alone."""
+    and be killed by the kernel when ``parent`` dies (Linux's PR_SET_PDEATHSIG), so that a
+    SIGTERM or SIGKILL of the parent leaves no child working on alone."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)
-    if not sys.platform.startswith("linux"):
-        return  # elsewhere the child's next write to the pipe fails instead
     try:
         import ctypes
 
