@@ -1,10 +1,11 @@
 """The inputs of the tests that compare a fast path with the plain one.
 
 ``tests/test_blocks.py`` (objects read whole), ``tests/test_small_lists.py`` (small lists
-decoded together) and ``tests/test_batches.py`` (rules over batches of objects) each check
-one property on the same inputs, in groups: the examples, the real corpus (when
-``../shared`` is beside the project), every rule fixture in each dialect, and the generated
-seeds of the fuzzing campaign (which mutates them further in each file's own test).
+decoded together) and ``tests/test_joined.py`` (rules over the joined tables of many
+objects) each check one property on the same inputs, in groups: the examples, the real
+corpus (when ``../shared`` is beside the project), every rule fixture in each dialect, and
+the generated seeds of the fuzzing campaign (which mutates them further in each file's own
+test).
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ so permissions cannot produce the error.
 A regression found here is marked ``xfail(strict=True)`` until it is fixed (it then turns
 into a failure, XPASS, and the marker goes); none is open. The last one was 10^5 objects of
 one polygon each (~26 s, then ~4 s: objects read whole, small lists decoded together,
-rules over batches of objects; ``docs/performance.md``).
+rules over the joined tables of many objects; ``docs/performance.md``).
 """
 
 from __future__ import annotations

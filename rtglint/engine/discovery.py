@@ -12,7 +12,8 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-STDIN = "-"
+from rtglint.config.options import STDIN_PATH
+
 ASSET_SUFFIX = ".rtg"
 SKIPPED_DIRS = frozenset({".git", ".rtglint_cache", "__pycache__", "node_modules", ".venv", "venv"})
 _GLOB_MAGIC = frozenset("*?[")
@@ -109,8 +110,8 @@ def expand_pattern(pattern: str) -> tuple[list[str], list[str]]:
 
 
 def _expand_one(argument: str) -> tuple[list[str], list[str]]:
-    if argument == STDIN:
-        return [STDIN], []
+    if argument == STDIN_PATH:
+        return [STDIN_PATH], []
     if os.path.isdir(argument):
         return walk_folder(argument)
     if os.path.lexists(argument):
@@ -121,7 +122,7 @@ def _expand_one(argument: str) -> tuple[list[str], list[str]]:
 
 
 def _normal(path: str) -> str:
-    return path if path == STDIN else os.path.normpath(path)
+    return path if path == STDIN_PATH else os.path.normpath(path)
 
 
 def expand(paths: Sequence[str]) -> tuple[list[str], list[str]]:

@@ -2,14 +2,15 @@
 
 A check vectorised over one object's rows costs a few numpy calls per object, whatever its
 size: over 10^5 objects of one polygon each that is most of the time of the whole lint. The
-batches here hand such a check the rows of many objects at once: the objects that have a
-list of that kind, in order, an object with many rows alone (its own table, not copied) and
-runs of small ones joined into one table of at most :data:`BATCH_ROWS` rows. A check
-computes its mask over the batch and asks :meth:`Batch.locate` which object, and which row
-of it, each flagged batch row is. The tables the builder decoded in one go are batches as
-they are; other joined tables are made once per document; both are kept in
-``Document.derived`` for every check that asks. Batches are in no particular order of
-objects; an object's rows of one kind are always in one batch.
+joined tables here (:class:`Joined`) hand such a check the rows of many objects at once: the
+objects that have a list of that kind, in order, an object with many rows alone (its own
+table, not copied) and runs of small ones joined into one table of at most
+:data:`BATCH_ROWS` rows. A check computes its mask over a joined table and asks
+:meth:`Joined.locate` which object, and which row of it, each flagged joined row is. The
+tables the builder decoded in one go are joined tables as they are; the others are made
+once per document; both are kept in ``Document.derived`` for every check that asks. Joined
+tables are in no particular order of objects; an object's rows of one kind are always in
+one joined table.
 """
 
 from __future__ import annotations
@@ -23,14 +24,14 @@ from rtglint.model.document import Document, ObjectSection
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.support.records import record
 
-ALONE_ROWS = 256  # an object with at least this many rows is a batch of its own (no copy)
+ALONE_ROWS = 256  # an object with at least this many rows is a joined table of its own (no copy)
 BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
 
 T = TypeVar("T", RowTable, PolygonList)
 
 
 @record
-class Batch(Generic[T]):
+class Joined(Generic[T]):
     """``rows`` holds the rows of ``objects``, object after object; ``starts[k]`` is the
     first row of ``objects[k]`` (and ``starts[-1]`` the number of rows)."""
 
@@ -39,8 +40,8 @@ class Batch(Generic[T]):
     starts: np.ndarray
 
     def locate(self, rows: np.ndarray) -> Iterator[tuple[ObjectSection, int, int]]:
-        """For each batch row in ``rows`` (ascending): its object, its row in that object's
-        list, and the batch row itself."""
+        """For each joined row in ``rows`` (ascending): its object, its row in that object's
+        list, and the joined row itself."""
         if len(self.objects) == 1:
             only = self.objects[0]
             for row in rows.tolist():
@@ -53,25 +54,25 @@ class Batch(Generic[T]):
 
 
     def local_rows(self) -> np.ndarray:
-        """For each batch row, its row in its object's list."""
+        """For each joined row, its row in its object's list."""
         sizes = np.diff(self.starts)
         return np.arange(int(self.starts[-1]), dtype=np.int64) - np.repeat(self.starts[:-1], sizes)
 
     def per_row(self, values: Sequence[int]) -> np.ndarray:
-        """One value per object (in ``objects`` order) spread to each of its batch rows."""
+        """One value per object (in ``objects`` order) spread to each of its joined rows."""
         return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
 
     def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
-        """One value per object spread to each index of ``group`` (this batch's polygons'
-        ``v``, ``n`` or ``t`` group). A batch of one object gets a read-only broadcast of
+        """One value per object spread to each index of ``group`` (this table's polygons'
+        ``v``, ``n`` or ``t`` group). A joined table of one object gets a read-only broadcast of
         its value: a big object costs no array the size of its indices."""
         if len(self.objects) == 1:
             return np.broadcast_to(np.int64(values[0]), group.index.shape)
         return self.per_row(values)[group.rows_of_entries()]
 
     def first_per_object(self, mask: np.ndarray) -> Iterator[tuple[ObjectSection, int, int, int]]:
-        """For each object with a True row in ``mask`` (one bool per batch row): the object,
-        its first such row, that row in the batch, and how many other rows of it are True."""
+        """For each object with a True row in ``mask`` (one bool per joined row): the object,
+        its first such row, that row in the joined table, and how many other rows of it are True."""
         rows = mask.nonzero()[0]
         if not rows.size:
             return
@@ -90,33 +91,33 @@ def _table(obj: ObjectSection, attribute: str) -> RowTable | PolygonList | None:
     return listed.rows if listed is not None else None
 
 
-def row_batches(doc: Document, attribute: str) -> Sequence[Batch[RowTable]]:
-    """Batches of the ``vertex``, ``color``, ``normal`` or ``texcoord`` rows of the objects
+def joined_rows(doc: Document, attribute: str) -> Sequence[Joined[RowTable]]:
+    """Joined tables of the ``vertex``, ``color``, ``normal`` or ``texcoord`` rows of the objects
     that have a non-empty such list."""
-    return _batches(doc, attribute)  # type: ignore[return-value]
+    return _joined_tables(doc, attribute)  # type: ignore[return-value]
 
 
-def polygon_batches(doc: Document) -> Sequence[Batch[PolygonList]]:
-    """Batches of the POLYGON rows of the objects that have a non-empty POLYGON list."""
-    return _batches(doc, "polygon")  # type: ignore[return-value]
+def joined_polygons(doc: Document) -> Sequence[Joined[PolygonList]]:
+    """Joined tables of the POLYGON rows of the objects that have a non-empty POLYGON list."""
+    return _joined_tables(doc, "polygon")  # type: ignore[return-value]
 
 
-def _batches(doc: Document, attribute: str) -> Sequence[Batch[RowTable] | Batch[PolygonList]]:
-    key = f"batches:{attribute}"
+def _joined_tables(doc: Document, attribute: str) -> Sequence[Joined[RowTable] | Joined[PolygonList]]:
+    key = f"joins:{attribute}"
     found = doc.derived.get(key)
     if found is None:
         found = doc.derived[key] = tuple(_make(doc, attribute))
     return found  # type: ignore[return-value]
 
 
-def _make(doc: Document, attribute: str) -> Iterator[Batch[RowTable] | Batch[PolygonList]]:
-    # Small lists the builder decoded together are batches as they are (parse.small_lists).
+def _make(doc: Document, attribute: str) -> Iterator[Joined[RowTable] | Joined[PolygonList]]:
+    # Small lists the builder decoded together are joined tables as they are (parse.small_lists).
     joined: Sequence[tuple[RowTable | PolygonList, tuple[ObjectSection, ...], np.ndarray]] = (
         doc.derived.get(f"joined:{attribute}", ()))  # type: ignore[assignment]
     taken: set[int] = set()
     for table, objects, starts in joined:
         taken.update(obj.index for obj in objects)
-        yield Batch(table, objects, starts)  # type: ignore[arg-type]
+        yield Joined(table, objects, starts)  # type: ignore[arg-type]
     run: list[tuple[ObjectSection, RowTable | PolygonList]] = []
     run_rows = 0
     for obj in doc.objects:
@@ -130,7 +131,7 @@ def _make(doc: Document, attribute: str) -> Iterator[Batch[RowTable] | Batch[Pol
             if run:
                 yield _joined(run)
                 run, run_rows = [], 0
-            yield Batch(table, (obj,), np.array([0, size], dtype=np.int64))
+            yield Joined(table, (obj,), np.array([0, size], dtype=np.int64))
             continue
         if run_rows + size > BATCH_ROWS:
             yield _joined(run)
@@ -141,17 +142,17 @@ def _make(doc: Document, attribute: str) -> Iterator[Batch[RowTable] | Batch[Pol
         yield _joined(run)
 
 
-def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Batch[RowTable] | Batch[PolygonList]:
+def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Joined[RowTable] | Joined[PolygonList]:
     objects = tuple(obj for obj, _ in run)
     sizes = np.fromiter((len(table) for _, table in run), dtype=np.int64, count=len(run))
     starts = np.zeros(len(run) + 1, dtype=np.int64)
     np.cumsum(sizes, out=starts[1:])
     tables = [table for _, table in run]
     if len(tables) == 1:
-        return Batch(tables[0], objects, starts)  # type: ignore[arg-type]
+        return Joined(tables[0], objects, starts)  # type: ignore[arg-type]
     if isinstance(tables[0], PolygonList):
-        return Batch(join_polygons(tables), objects, starts)  # type: ignore[arg-type]
-    return Batch(join_rows(tables), objects, starts)  # type: ignore[arg-type]
+        return Joined(join_polygons(tables), objects, starts)  # type: ignore[arg-type]
+    return Joined(join_rows(tables), objects, starts)  # type: ignore[arg-type]
 
 
 def join_rows(tables: Sequence[RowTable]) -> RowTable:

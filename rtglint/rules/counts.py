@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator
 from typing import TYPE_CHECKING
 
 from rtglint.model.document import Count, Document, ObjectSection, PolygonSection, RowList, Word
-from rtglint.model.joined import polygon_batches
+from rtglint.model.joined import joined_polygons
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Related, pointer
@@ -349,14 +349,14 @@ def polygon_arity_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Finding]
     position attach normals or coordinates to the wrong corners. Maya writes no num_verts;
     then only the `n`/`t` lists are compared. A num_verts that alone disagrees is fixed
     (safe) to the number of `v` indices; a short or long `n`/`t` list is not."""
-    for batch in polygon_batches(doc):
-        rows = batch.rows
+    for joined in joined_polygons(doc):
+        rows = joined.rows
         vertices = rows.v.lengths()
         wrong_count = (rows.num_verts != NO_NUM_VERTS) & (rows.num_verts != vertices)
         wrong_normals = _wrong_lengths(rows.n, vertices)
         wrong_texcoords = _wrong_lengths(rows.t, vertices)
         bad = (rows.valid & (wrong_count | wrong_normals | wrong_texcoords)).nonzero()[0]
-        for obj, row, r in batch.locate(bad):
+        for obj, row, r in joined.locate(bad):
             parts = []
             if wrong_count[r]:
                 parts.append(f"num_verts is {int(rows.num_verts[r])}")

@@ -23,7 +23,7 @@ from collections.abc import Iterator, Sequence
 import numpy as np
 
 from rtglint.model.document import Document, FlagLine, HierarchyList, ObjectSection, RowList, Word
-from rtglint.model.joined import polygon_batches, row_batches
+from rtglint.model.joined import joined_polygons, joined_rows
 from rtglint.model.rows import IndexGroup, PolygonList
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Related, pointer
@@ -160,8 +160,8 @@ class Tally:
 
 def _polygon_tally(doc: Document, letter: str) -> Tally:
     total = Tally(0, 0)
-    for batch in polygon_batches(doc):
-        rows = batch.rows
+    for joined in joined_polygons(doc):
+        rows = joined.rows
         present = _group_presence(rows, letter)
         total += Tally(int(np.count_nonzero(rows.valid & present)), int(np.count_nonzero(rows.valid)))
     return total
@@ -171,12 +171,12 @@ def _counter_tally(doc: Document) -> Tally:
     """The rows (of every list and the texture table) that carry an index counter."""
     total = Tally(0, 0)
     for attribute, _ in _ROW_LISTS:
-        for batch in row_batches(doc, attribute):
-            table = batch.rows
+        for joined in joined_rows(doc, attribute):
+            table = joined.rows
             total += Tally(int(np.count_nonzero(table.valid & table.has_counter)),
                            int(np.count_nonzero(table.valid)))
-    for polygon_batch in polygon_batches(doc):
-        rows = polygon_batch.rows
+    for polygons_joined in joined_polygons(doc):
+        rows = polygons_joined.rows
         total += Tally(int(np.count_nonzero(rows.valid & rows.has_counter)), int(np.count_nonzero(rows.valid)))
     for table_section in doc.texture_tables:
         total += Tally.of([entry.index is not None for entry in table_section.entries])
@@ -532,11 +532,11 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
             continue
         relation = f"lacks its {letter} group" if state.on else f"has an {letter} group"
         fix = None if maya_variant else _flag_fix(doc, state)
-        for batch in polygon_batches(doc):
-            rows = batch.rows
+        for joined in joined_polygons(doc):
+            rows = joined.rows
             present = _group_presence(rows, letter)
             offending = rows.valid & (~present if state.on else present)
-            for obj, row, at, rest in batch.first_per_object(offending):
+            for obj, row, at, rest in joined.first_per_object(offending):
                 yield Finding(doc.source.line_span(int(rows.lines[at])),
                               {"polygon": row, "relation": relation, "flag": name, "state": state.words,
                                "others": _others(rest, "polygon", "this object"), "object": _object_label(obj)},
@@ -621,9 +621,9 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
     relation = "lacks its index counter" if state.on else "has an index counter"
     fix = _flag_fix(doc, state)
     for attribute, segment in _ROW_LISTS:
-        for batch in row_batches(doc, attribute):
-            table = batch.rows
-            for obj, row, at, rest in batch.first_per_object(table.valid & (table.has_counter != state.on)):
+        for joined in joined_rows(doc, attribute):
+            table = joined.rows
+            for obj, row, at, rest in joined.first_per_object(table.valid & (table.has_counter != state.on)):
                 found: RowList | None = getattr(obj, attribute)
                 assert found is not None
                 yield Finding(doc.source.token_span(int(table.lines[at]), 0),
@@ -631,9 +631,9 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
                                "relation": relation, "state": state.words,
                                "others": _others(rest, "row", "this list")},
                               pointer=pointer("objects", obj.index, segment, row), related=state.related(), fix=fix)
-    for polygon_batch in polygon_batches(doc):
-        rows = polygon_batch.rows
-        for obj, row, at, rest in polygon_batch.first_per_object(rows.valid & (rows.has_counter != state.on)):
+    for polygons_joined in joined_polygons(doc):
+        rows = polygons_joined.rows
+        for obj, row, at, rest in polygons_joined.first_per_object(rows.valid & (rows.has_counter != state.on)):
             yield Finding(doc.source.token_span(int(rows.lines[at]), 0),
                           {"list": "POLYGON", "row": row, "where": f" of object {_object_label(obj)}",
                            "relation": relation, "state": state.words,

@@ -14,7 +14,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from rtglint.model.document import Document, ObjectSection, Real, TransformLine
-from rtglint.model.joined import Batch, polygon_batches, row_batches
+from rtglint.model.joined import Joined, joined_polygons, joined_rows
 from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Finding, Related, pointer
@@ -155,11 +155,11 @@ def _off_unit(values: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.nda
     return np.concatenate(found), np.concatenate(lengths)
 
 
-def _repeat_findings(doc: Document, batch: Batch[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
-    """One finding per polygon (batch row in ``rows``): its line, which indices repeat, and
+def _repeat_findings(doc: Document, joined: Joined[PolygonList], rows: np.ndarray) -> Iterator[Finding]:
+    """One finding per polygon (joined row in ``rows``): its line, which indices repeat, and
     the second occurrence of the first repeated index as related."""
-    polygons = batch.rows
-    for obj, row, at in batch.locate(rows):
+    polygons = joined.rows
+    for obj, row, at in joined.locate(rows):
         indices = polygons.v.of(at)
         seen: dict[int, int] = {}
         repeated: list[int] = []
@@ -210,13 +210,13 @@ def degenerate_polygon(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     The one known deliberate case, an RTG 1.8 "Quads Only" triangle written as a quad
     with one vertex twice, is RTG608 (info) instead.
     """
-    for batch in polygon_batches(doc):
-        polygons = batch.rows
+    for joined in joined_polygons(doc):
+        polygons = joined.rows
         lengths, repeats = _repeated_vertices(polygons)
         offending = polygons.valid & (lengths >= 3) & (repeats > 0)
         if ctx.dialect is Dialect.RTG18:
             offending &= ~_quad_triangles(lengths, repeats)
-        yield from _repeat_findings(doc, batch, offending.nonzero()[0])
+        yield from _repeat_findings(doc, joined, offending.nonzero()[0])
 
 
 @rule(
@@ -238,10 +238,10 @@ def quad_written_as_triangle(doc: Document, ctx: RuleContext) -> Iterator[Findin
     "Tris & Quads" or "N-Sided" to get the triangle as a triangle. RTG 2.0 writes
     polygons as modelled, so there the same shape is an RTG601 warning.
     """
-    for batch in polygon_batches(doc):
-        lengths, repeats = _repeated_vertices(batch.rows)
-        offending = batch.rows.valid & _quad_triangles(lengths, repeats)
-        yield from _repeat_findings(doc, batch, offending.nonzero()[0])
+    for joined in joined_polygons(doc):
+        lengths, repeats = _repeated_vertices(joined.rows)
+        offending = joined.rows.valid & _quad_triangles(lengths, repeats)
+        yield from _repeat_findings(doc, joined, offending.nonzero()[0])
 
 
 # --- RTG602 -------------------------------------------------------------------------------------
@@ -260,10 +260,10 @@ def too_few_vertices(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     it comes from a hand edit or a damaged file, and readers that triangulate as a fan
     read past the polygon's indices. Delete the line (and fix the object's `p` count).
     """
-    for batch in polygon_batches(doc):
-        polygons = batch.rows
+    for joined in joined_polygons(doc):
+        polygons = joined.rows
         lengths = polygons.v.lengths()
-        for obj, row, at in batch.locate((polygons.valid & (lengths < 3)).nonzero()[0]):
+        for obj, row, at in joined.locate((polygons.valid & (lengths < 3)).nonzero()[0]):
             yield Finding(doc.source.line_span(int(polygons.lines[at])),
                           {"polygon": row, "object": _object_name(obj), "count": int(lengths[at])},
                           pointer=pointer("objects", obj.index, "polygons", row))
@@ -287,20 +287,20 @@ def non_unit_normal(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     far above the rounding of `%f` output. Recompute the normals in the modeller (or
     normalise them) and export again.
     """
-    for batch in row_batches(doc, "normal"):
-        rows = batch.rows
+    for joined in joined_rows(doc, "normal"):
+        rows = joined.rows
         found, lengths = _off_unit(rows.values[:, :3], rows.valid)
-        for (obj, row, at), length in zip(batch.locate(found), lengths.tolist(), strict=True):
+        for (obj, row, at), length in zip(joined.locate(found), lengths.tolist(), strict=True):
             yield Finding(_row_values_span(doc, rows, at),
                           {"what": f"NORMAL row {row}", "object": _object_name(obj),
                            "length": _number(length)},
                           pointer=pointer("objects", obj.index, "normals", row))
-    for polygon_batch in polygon_batches(doc):
-        polygons = polygon_batch.rows
+    for polygons_joined in joined_polygons(doc):
+        polygons = polygons_joined.rows
         if not polygons.has_normal.any():
             continue
         found, lengths = _off_unit(polygons.normal, polygons.valid & polygons.has_normal)
-        for (obj, row, at), length in zip(polygon_batch.locate(found), lengths.tolist(), strict=True):
+        for (obj, row, at), length in zip(polygons_joined.locate(found), lengths.tolist(), strict=True):
             yield Finding(_polygon_tail_span(doc, polygons, at, "N"),
                           {"what": f"the N normal of polygon {row}", "object": _object_name(obj),
                            "length": _number(length)},
@@ -337,20 +337,20 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     """
     source = doc.source
     for attribute, tag, segment in _ROW_LISTS:
-        for batch in row_batches(doc, attribute):
-            rows: RowTable = batch.rows
+        for joined in joined_rows(doc, attribute):
+            rows: RowTable = joined.rows
             if np.isfinite(rows.values).all():
                 continue  # a shortcut only: NaN pads short and invalid rows
             columns = np.arange(rows.values.shape[1])[None, :]
             present = rows.valid[:, None] & (columns < rows.widths.astype(np.int64)[:, None])
             bad_rows, bad_columns = np.nonzero(present & ~np.isfinite(rows.values))
-            for (obj, row, at), k in zip(batch.locate(bad_rows), bad_columns.tolist(), strict=True):
+            for (obj, row, at), k in zip(joined.locate(bad_rows), bad_columns.tolist(), strict=True):
                 span = source.token_span(int(rows.lines[at]), rows.value_token(at, k))
                 yield Finding(span, {"value": _token_text(doc, span),
                                      "where": f"{tag} row {row} of {_object_name(obj)}"},
                               pointer=pointer("objects", obj.index, segment, row))
-    for polygon_batch in polygon_batches(doc):
-        polygons = polygon_batch.rows
+    for polygons_joined in joined_polygons(doc):
+        polygons = polygons_joined.rows
         for letter, present, values, label in (
             ("N", polygons.has_normal, polygons.normal, "the N normal"),
             ("C", polygons.color_tag > 0, polygons.color, "the colour"),
@@ -358,7 +358,7 @@ def non_finite_number(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
             if not present.any():
                 continue  # (no such tail: its column is a broadcast of zeros)
             bad_rows, bad_columns = np.nonzero((polygons.valid & present)[:, None] & ~np.isfinite(values))
-            for (obj, row, at), k in zip(polygon_batch.locate(bad_rows), bad_columns.tolist(), strict=True):
+            for (obj, row, at), k in zip(polygons_joined.locate(bad_rows), bad_columns.tolist(), strict=True):
                 span = source.token_span(int(polygons.lines[at]), polygons.token_index(at, letter, k))
                 yield Finding(span, {"value": _token_text(doc, span),
                                      "where": f"{label} of polygon {row} of {_object_name(obj)}"},
@@ -415,19 +415,19 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     An object with a polygon row that did not parse is left alone: that row may have used
     them.
     """
-    # Each object's VERTEX rows are at one place of one vertex batch: mark there what the
-    # object's polygons use, batch by batch, then report each object's unused rows.
-    vertex_batches = row_batches(doc, "vertex")
-    where: dict[int, tuple[int, int, int]] = {}  # object index -> (batch, first row, rows)
-    for b, batch in enumerate(vertex_batches):
-        for k, obj in enumerate(batch.objects):
-            where[obj.index] = (b, int(batch.starts[k]), int(batch.starts[k + 1] - batch.starts[k]))
-    used = [np.zeros(int(batch.starts[-1]), dtype=bool) for batch in vertex_batches]
+    # Each object's VERTEX rows are at one place of one joined VERTEX table: mark there what
+    # the object's polygons use, table by table, then report each object's unused rows.
+    vertex_joins = joined_rows(doc, "vertex")
+    where: dict[int, tuple[int, int, int]] = {}  # object index -> (joined, first row, rows)
+    for b, joined in enumerate(vertex_joins):
+        for k, obj in enumerate(joined.objects):
+            where[obj.index] = (b, int(joined.starts[k]), int(joined.starts[k + 1] - joined.starts[k]))
+    used = [np.zeros(int(joined.starts[-1]), dtype=bool) for joined in vertex_joins]
     checked: set[int] = {obj.index for obj in doc.objects
                          if obj.vertex is not None and obj.polygon is not None and obj.index in where}
-    for polygon_batch in polygon_batches(doc):
-        polygons = polygon_batch.rows
-        objects = polygon_batch.objects
+    for polygons_joined in joined_polygons(doc):
+        polygons = polygons_joined.rows
+        objects = polygons_joined.objects
         located = [where.get(obj.index, (-1, 0, 0)) for obj in objects]
         group = polygons.v
         index = group.index
@@ -440,21 +440,21 @@ def unused_vertex(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
                     part = index[a : a + _CHUNK]
                     used[b][first_row + part[unsigned(part) < size]] = True
             continue
-        broken = np.bincount(polygon_batch.per_row(range(len(objects))), weights=~polygons.valid,
+        broken = np.bincount(polygons_joined.per_row(range(len(objects))), weights=~polygons.valid,
                              minlength=len(objects))
         for k in np.flatnonzero(broken).tolist():
             checked.discard(objects[k].index)  # a polygon row did not parse: it may have used them
-        owner_batch = polygon_batch.per_entry(group, [b for b, _, _ in located])
-        first = polygon_batch.per_entry(group, [f for _, f, _ in located])
-        size = polygon_batch.per_entry(group, [n for _, _, n in located])
-        inside = (owner_batch >= 0) & (index >= 0) & (index < size)
+        owner_join = polygons_joined.per_entry(group, [b for b, _, _ in located])
+        first = polygons_joined.per_entry(group, [f for _, f, _ in located])
+        size = polygons_joined.per_entry(group, [n for _, _, n in located])
+        inside = (owner_join >= 0) & (index >= 0) & (index < size)
         for b in sorted({b for b, _, _ in located if b >= 0}):
-            chosen = inside & (owner_batch == b)
+            chosen = inside & (owner_join == b)
             used[b][first[chosen] + index[chosen]] = True
-    for b, batch in enumerate(vertex_batches):
-        vertices = batch.rows
-        eligible = batch.per_row([obj.index in checked for obj in batch.objects]).astype(bool)
-        for obj, first_unused, at, rest in batch.first_per_object(~used[b] & vertices.valid & eligible):
+    for b, joined in enumerate(vertex_joins):
+        vertices = joined.rows
+        eligible = joined.per_row([obj.index in checked for obj in joined.objects]).astype(bool)
+        for obj, first_unused, at, rest in joined.first_per_object(~used[b] & vertices.valid & eligible):
             assert obj.vertex is not None
             yield Finding(obj.vertex.tag.span,
                           {"count": rest + 1, "total": obj.vertex.count, "object": _object_name(obj),
@@ -521,24 +521,24 @@ def color_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     different colour. Maya writes alpha as `1` next to 0–255 RGB; any alpha in 0..255 is
     accepted. Clamp the colour in the scene and export again.
     """
-    for batch in row_batches(doc, "color"):
-        rows = batch.rows
+    for joined in joined_rows(doc, "color"):
+        rows = joined.rows
         columns = np.arange(rows.values.shape[1])[None, :]
         present = columns < rows.widths.astype(np.int64)[:, None]
         bad = rows.valid & (present & _outside(rows.values)).any(axis=1)
-        for obj, row, at in batch.locate(bad.nonzero()[0]):
+        for obj, row, at in joined.locate(bad.nonzero()[0]):
             width = int(rows.widths[at])
             color = " ".join(_number(float(v)) for v in rows.values[at, :width])
             yield Finding(_row_values_span(doc, rows, at),
                           {"what": f"COLOR row {row}", "object": _object_name(obj), "color": color},
                           pointer=pointer("objects", obj.index, "colors", row))
-    for polygon_batch in polygon_batches(doc):
-        polygons = polygon_batch.rows
+    for polygons_joined in joined_polygons(doc):
+        polygons = polygons_joined.rows
         coloured = polygons.color_tag > 0
         if not coloured.any():
             continue  # (no colour tail: its column is a broadcast of zeros)
         bad = polygons.valid & coloured & _outside(polygons.color).any(axis=1)
-        for obj, row, at in polygon_batch.locate(bad.nonzero()[0]):
+        for obj, row, at in polygons_joined.locate(bad.nonzero()[0]):
             color = " ".join(_number(float(v)) for v in polygons.color[at])
             yield Finding(_polygon_tail_span(doc, polygons, at, "C"),
                           {"what": f"the colour of polygon {row}", "object": _object_name(obj),

@@ -15,7 +15,7 @@ from rtglint.model.document import (
     TextureEntry,
     Word,
 )
-from rtglint.model.joined import Batch, polygon_batches, row_batches
+from rtglint.model.joined import Joined, joined_polygons, joined_rows
 from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Related, pointer
@@ -29,12 +29,12 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
     """One finding per index of group ``letter`` outside its object's ``attribute`` list
     (valid polygons only). A missing list is reported by the count and flag rules; its
     indices are not checked."""
-    for batch in polygon_batches(doc):
-        polygons = batch.rows
+    for joined in joined_polygons(doc):
+        polygons = joined.rows
         group = polygons.group(letter)
         if group.index.size == 0:
             continue
-        lists: list[RowList | None] = [getattr(obj, attribute) for obj in batch.objects]
+        lists: list[RowList | None] = [getattr(obj, attribute) for obj in joined.objects]
         index = group.index
         counts = [found.count if found is not None else -1 for found in lists]
         if len(counts) == 1:  # one object: one comparison
@@ -42,14 +42,14 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
                 continue
             bad = np.flatnonzero(unsigned(index) >= counts[0])
         else:
-            limit = batch.per_entry(group, counts)
+            limit = joined.per_entry(group, counts)
             bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
         owners = np.searchsorted(group.start, bad, side="right") - 1  # the polygon of each
         keep = polygons.valid[owners]
         bad, owners = bad[keep], owners[keep]
         if bad.size == 0:
             continue
-        for entry, (obj, row, at) in zip(bad.tolist(), batch.locate(owners), strict=True):
+        for entry, (obj, row, at) in zip(bad.tolist(), joined.locate(owners), strict=True):
             found = getattr(obj, attribute)
             k = entry - int(group.start[at])
             line = int(polygons.lines[at])
@@ -183,13 +183,13 @@ def texture_index_out_of_range(doc: Document, ctx: RuleContext) -> Iterator[Find
         described = f"TEXTURE_TABLE has {len(table.entries)} entries"
         related = (Related(table.tag.span, "TEXTURE_TABLE starts here"),)
     known = np.array(sorted(keys), dtype=np.int64)
-    for batch in polygon_batches(doc):
-        polygons = batch.rows
+    for joined in joined_polygons(doc):
+        polygons = joined.rows
         used = polygons.valid & polygons.has_texture
         if not used.any():
             continue
         bad = (used & ~np.isin(polygons.texture, known)).nonzero()[0]
-        for obj, row, at in batch.locate(bad):
+        for obj, row, at in joined.locate(bad):
             line = int(polygons.lines[at])
             yield Finding(doc.source.token_span(line, polygons.token_index(at, "T", 0)),
                           {"index": int(polygons.texture[at]), "table": described},
@@ -330,11 +330,11 @@ def _first_bad_count(what: str, numbered: Sequence[tuple[Count | None, str]],
 _COUNTER_CHUNK = 1 << 20  # rows at a time: a big list's expected counters are never one array
 
 
-def _wrong_counters(batch: Batch[RowTable] | Batch[PolygonList]) -> np.ndarray:
-    """For each row of the batch: whether it is valid, has a counter, and the counter is
+def _wrong_counters(joined: Joined[RowTable] | Joined[PolygonList]) -> np.ndarray:
+    """For each row of the joined table: whether it is valid, has a counter, and the counter is
     not the row's index in its object's list."""
-    rows = batch.rows
-    local = batch.local_rows() if len(batch.objects) > 1 else None
+    rows = joined.rows
+    local = joined.local_rows() if len(joined.objects) > 1 else None
     wrong = np.empty(len(rows), dtype=bool)
     for a in range(0, len(rows), _COUNTER_CHUNK):
         b = min(len(rows), a + _COUNTER_CHUNK)
@@ -373,17 +373,17 @@ def index_counter_sequence(doc: Document, ctx: RuleContext) -> Iterator[Finding]
              ("TEXCOORD", "texcoords", "texcoord"), ("COLOR", "colors", "color"),
              ("POLYGON", "polygons", "polygon"))
     for tag, part, attribute in lists:
-        batches: Sequence[Batch[RowTable]] | Sequence[Batch[PolygonList]] = (
-            polygon_batches(doc) if attribute == "polygon" else row_batches(doc, attribute))
-        for batch in batches:
-            rows = batch.rows
+        joins: Sequence[Joined[RowTable]] | Sequence[Joined[PolygonList]] = (
+            joined_polygons(doc) if attribute == "polygon" else joined_rows(doc, attribute))
+        for joined in joins:
+            rows = joined.rows
             if not rows.has_counter.any():
                 continue
-            wrong = _wrong_counters(batch)
-            for obj, row, at, rest in batch.first_per_object(wrong):
+            wrong = _wrong_counters(joined)
+            for obj, row, at, rest in joined.first_per_object(wrong):
                 fix = None
                 if rest < RENUMBER_LIMIT:
-                    first = at - row  # the object's first row in the batch
+                    first = at - row  # the object's first row in the joined table
                     last = first + getattr(obj, attribute).count
                     fix = _renumbered(tag, [
                         Edit(doc.source.token_span(int(rows.lines[r]), 0), str(r - first))
@@ -409,8 +409,8 @@ def _material_uses(doc: Document) -> list[int]:
 def _texture_uses(doc: Document) -> list[int]:
     """Every texture index a polygon's ``T k`` names."""
     used: set[int] = set()
-    for batch in polygon_batches(doc):
-        polygons = batch.rows
+    for joined in joined_polygons(doc):
+        polygons = joined.rows
         named = polygons.valid & polygons.has_texture
         if named.any():
             used.update(np.unique(polygons.texture[named]).tolist())

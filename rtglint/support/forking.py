@@ -86,7 +86,7 @@ class Arena:
     def view(self, at: int, size: int) -> memoryview:
         return memoryview(self.memory)[at : at + size]
 
-    def release(self, start: int, end: int) -> None:
+    def free_pages(self, start: int, end: int) -> None:
         """Give back the whole pages of ``[start, end)``: their memory is freed (not merely
         unmapped here), so what has been read and copied out no longer counts anywhere."""
         import mmap
@@ -287,18 +287,18 @@ class _Claims:
         return last
 
 
-def _run_there(there: Callable[[int], Any], k: int) -> Any:
+def _run_in_child(in_child: Callable[[int], Any], k: int) -> Any:
     """Item ``k`` done in the child; None (this process does it) if it fails."""
     try:
-        return there(k)
+        return in_child(k)
     except Exception:  # this process does the item itself (and reports what is wrong)
         return None
 
 
-def _child(claims: _Claims, there: Callable[[int], Any], out: BinaryIO, arena: Arena | None) -> None:
+def _child(claims: _Claims, in_child: Callable[[int], Any], out: BinaryIO, arena: Arena | None) -> None:
     done: list[list[bytes | memoryview]] = []  # each item encoded as it is done: its arrays
     while (k := claims.take(front=False)) is not None:  # go to the arena meanwhile
-        done.append(encode_value((k, _run_there(there, k)), arena))
+        done.append(encode_value((k, _run_in_child(in_child, k)), arena))
     for parts in reversed(done):
         write_parts(out, parts)
 
@@ -315,13 +315,13 @@ def _arena(size: int) -> Arena | None:
 ARENA_LIMIT = 1 << 30  # the most shared memory one share reserves (what does not fit is piped)
 
 
-def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient: bool = False
+def share(count: int, in_child: Callable[[int], Any], arena: int = 0, *, transient: bool = False
           ) -> Iterator[tuple[int, Any]]:
     """Items ``0 … count-1`` shared out with a forked child: in order of ``k``, (k, None)
     for each item this process must do itself (as the iteration reaches it), and (k, the
-    value ``there(k)`` returned in the child) for the others. The child takes items from
+    value ``in_child(k)`` returned in the child) for the others. The child takes items from
     the back and keeps its values until the two meet, then sends them; an item it failed
-    (``there`` raised or returned None), or all the rest if it dies, comes as (k, None).
+    (``in_child`` raised or returned None), or all the rest if it dies, comes as (k, None).
     Close the iterator when done (``with contextlib.closing``): that reaps the child, or
     kills it if it is still running. Where :func:`usable` says no, every item comes as
     (k, None). ``arena``: the bytes of shared memory to reserve for the child's arrays
@@ -340,7 +340,7 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient:
             pass
         else:
             memory = _arena(arena)
-            started = _fork(lambda out: _child(claims, there, out, memory))
+            started = _fork(lambda out: _child(claims, in_child, out, memory))
     if started is None:  # no second process: all here
         yield from ((k, None) for k in range(count))
         return
@@ -375,7 +375,7 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient:
                         if transient and memory is not None and extent is not None:
                             held.append(extent)
                             if len(held) > 2:
-                                memory.release(*held.pop(0))
+                                memory.free_pages(*held.pop(0))
                 yield k, value
     finally:
         if not reaped:

@@ -1,9 +1,9 @@
-"""Rules over batches of objects (``rtglint/model/batches.py``) report what they report
-object by object.
+"""Rules over the joined tables of many objects (``rtglint/model/joined.py``) report what
+they report object by object.
 
 Every input is linted twice: as rtglint lints it (small lists decoded together, per-row
-rules over joined batches) and with every object on its own (no list decoded with another,
-every object a batch of its own). The diagnostics must be the same, field by field. Inputs:
+rules over joined tables) and with every object on its own (no list decoded with another,
+every object a joined table of its own). The diagnostics must be the same, field by field. Inputs:
 files of many objects with a defect of every per-row rule spread over them, the examples,
 the corpus, and the fuzzing campaign's mutations.
 """
@@ -17,7 +17,7 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import lint_bytes
-from rtglint.model import joined as batches
+from rtglint.model import joined
 from rtglint.parse import builder as document
 from rtglint.reading.dialect import Dialect
 
@@ -78,7 +78,7 @@ def assert_same_lint(data: bytes, dialect: Dialect | None = None) -> list[str]:
     together = _lint(data, dialect)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(document, "gatherable", lambda pieces: False)
-        patch.setattr(batches, "ALONE_ROWS", 1)
+        patch.setattr(joined, "ALONE_ROWS", 1)
         alone = _lint(data, dialect)
     assert together == alone
     return together
@@ -94,7 +94,7 @@ def test_many_objects_with_defects(counters):
         assert {"RTG405", "RTG307"} <= codes, codes
 
 
-def test_the_joined_tables_are_the_batches():
+def test_the_builders_joined_tables_are_the_rules_joined_tables():
     """The fast path is taken: the builder's joined tables are what the rules check."""
     from rtglint.parse.builder import parse_document
     from rtglint.reading.decode import decode
@@ -102,9 +102,9 @@ def test_the_joined_tables_are_the_batches():
     source = decode(many_objects(False), "x.rtg").source
     assert source is not None
     doc = parse_document(source, Dialect.RTG20, None)
-    vertex = batches.row_batches(doc, "vertex")
+    vertex = joined.joined_rows(doc, "vertex")
     assert len(vertex) < len(doc.objects) // 4  # the lists with bad rows are split off
-    assert sorted(o.index for b in vertex for o in b.objects) == [o.index for o in doc.objects]
+    assert sorted(o.index for table in vertex for o in table.objects) == [o.index for o in doc.objects]
 
 
 @pytest.mark.parametrize("group", GROUPS)
