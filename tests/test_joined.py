@@ -10,6 +10,9 @@ the corpus, and the fuzzing campaign's mutations.
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pytest
 from equivalence import GROUPS, check_group
 from hypothesis import given
@@ -18,6 +21,8 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import lint_bytes
 from rtglint.model import joined
+from rtglint.model.document import Document, RowCut
+from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import builder as document
 from rtglint.reading.dialect import Dialect
 
@@ -94,17 +99,50 @@ def test_many_objects_with_defects(counters):
         assert {"RTG405", "RTG307"} <= codes, codes
 
 
-def test_the_builders_joined_tables_are_the_rules_joined_tables():
-    """The fast path is taken: the builder's joined tables are what the rules check."""
+def _built(data: bytes) -> Document:
     from rtglint.parse.builder import parse_document
     from rtglint.reading.decode import decode
 
-    source = decode(many_objects(False), "x.rtg").source
+    source = decode(data, "x.rtg").source
     assert source is not None
-    doc = parse_document(source, Dialect.RTG20, None)
+    return parse_document(source, Dialect.RTG20, None)
+
+
+def test_the_builders_joined_tables_are_the_rules_joined_tables():
+    """The fast path is taken: the builder's joined tables are what the rules check."""
+    doc = _built(many_objects(False))
     vertex = joined.joined_rows(doc, "vertex")
+    together = doc.decoded_together["vertex"]
+    assert all(made is built for made, built in zip(vertex, together, strict=False)) and together
     assert len(vertex) < len(doc.objects) // 4  # the lists with bad rows are split off
     assert sorted(o.index for table in vertex for o in table.objects) == [o.index for o in doc.objects]
+
+
+def test_what_the_checks_derive_is_made_once_into_named_fields():
+    doc = _built(many_objects(False))
+    derived = doc.derived
+    assert derived.joined_polygons is None and not derived.joined_rows and derived.skipped_lines is None
+    polygons = joined.joined_polygons(doc)
+    assert derived.joined_polygons is polygons and joined.joined_polygons(doc) is polygons
+    normal = joined.joined_rows(doc, "normal")
+    assert derived.joined_rows == {"normal": normal} and joined.joined_rows(doc, "normal") is normal
+    assert all(isinstance(table.rows, PolygonList) for table in polygons)
+    assert all(isinstance(table.rows, RowTable) for table in normal)
+
+
+def test_a_list_decoded_together_is_cut_out_once_and_its_section_does_not_change():
+    doc = _built(many_objects(False))
+    listed = next(obj.vertex for obj in doc.objects
+                  if obj.vertex is not None and isinstance(obj.vertex.table, RowCut))
+    cut = listed.table
+    assert isinstance(cut, RowCut) and cut._rows is None  # nothing cut while building
+    before = hash(listed)
+    rows = listed.rows
+    assert listed.rows is rows and listed.table is cut  # the cut is kept by the RowCut
+    assert hash(listed) == before and len(rows) == listed.count == len(cut)
+    assert np.array_equal(rows.values, cut.whole.values[cut.start:cut.stop], equal_nan=True)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        listed.table = rows  # type: ignore[misc]
 
 
 @pytest.mark.parametrize("group", GROUPS)

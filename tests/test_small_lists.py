@@ -129,7 +129,7 @@ def test_the_lists_of_a_kind_are_joined_in_blocks_of_at_most_joined_characters(m
     doc = _build(data, None)
     assert doc is not None and whole is not None
     same_document(_sorted_issues(doc), _sorted_issues(whole))
-    blocks = doc.derived["joined:vertex"]
+    blocks = doc.decoded_together["vertex"]
     assert len(blocks) > 10  # (with the default, one block holds them all)
-    assert len(whole.derived["joined:vertex"]) < 10
-    assert max(len(objects) for _table, objects, _starts in blocks) == 100 // len(b"0 0 0\n1 0 0\n0 1 0\n")
+    assert len(whole.decoded_together["vertex"]) < 10
+    assert max(len(block.objects) for block in blocks) == 100 // len(b"0 0 0\n1 0 0\n0 1 0\n")

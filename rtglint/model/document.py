@@ -8,18 +8,20 @@ section carries its structural ``pointer`` (``/objects/2``). Numeric rows live i
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator, Sequence
 from dataclasses import field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 import numpy as np
 
-from rtglint.model.rows import PolygonList, RowTable
+from rtglint.model.rows import IndexGroup, PolygonList, RowTable
 from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.findings import Issue
 from rtglint.reading.source import SourceText, Span
 from rtglint.support.records import record
 
 _TOKEN = re.compile(r"[^ \t\r\n]+")  # as SourceText.token_span reads tokens
+T = TypeVar("T", RowTable, PolygonList)
 
 
 @record
@@ -180,20 +182,46 @@ class UsesMaterial:
     name: Word | None
 
 
-@record
-class RowCut:
-    """Rows ``start:stop`` of a table decoded together with other lists' rows
-    (:mod:`rtglint.parse.rows.small_lists`), cut out (``whole.part``) only when a rule asks for
-    this list's own table: most rules check the joined table (:mod:`rtglint.model.joined`),
-    so 10^5 small objects do not make 10^5 sets of array views."""
+class RowCut(Generic[T]):
+    """Rows ``start:stop`` of ``whole``, a table decoded together with other lists' rows
+    (:mod:`rtglint.parse.rows.small_lists`): a list's table until a rule asks for the list's
+    own, which :meth:`rows` cuts out (``whole.part``) then and keeps. Most rules check the
+    joined table (:mod:`rtglint.model.joined`), so 10^5 small objects do not make 10^5 sets
+    of array views. The kept cut is this object's only change; the list that holds it does
+    not change. Two cuts are equal when they are the same rows of the same table."""
 
-    whole: RowTable | PolygonList
-    start: int
-    stop: int
+    __slots__ = ("whole", "start", "stop", "_rows")
+
+    def __init__(self, whole: T, start: int, stop: int) -> None:
+        self.whole = whole
+        self.start = start
+        self.stop = stop
+        self._rows: T | None = None
+
+    def rows(self) -> T:
+        rows = self._rows
+        if rows is None:
+            rows = self._rows = self.whole.part(self.start, self.stop)
+        return rows
+
+    def __len__(self) -> int:
+        return self.stop - self.start
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, RowCut):
+            return NotImplemented
+        return self.whole is other.whole and self.start == other.start and self.stop == other.stop
+
+    def __hash__(self) -> int:
+        return hash((id(self.whole), self.start, self.stop))
+
+    def __repr__(self) -> str:
+        return f"RowCut({type(self.whole).__name__} of {len(self.whole)} rows, {self.start}, {self.stop})"
 
 
 class _ListRows:
-    """A list's ``rows`` (its own table, cut out on first use) and ``count``."""
+    """A list's ``rows`` (its own table, cut out on first use: :class:`RowCut`) and
+    ``count``."""
 
     __slots__ = ()
     table: Any
@@ -201,16 +229,12 @@ class _ListRows:
     @property
     def rows(self) -> Any:
         table = self.table
-        if isinstance(table, RowCut):
-            table = table.whole.part(table.start, table.stop)
-            object.__setattr__(self, "table", table)  # cut once; the section is otherwise as built
-        return table
+        return table.rows() if isinstance(table, RowCut) else table
 
     @property
     def count(self) -> int:
         """The number of rows, without cutting them out."""
-        table = self.table
-        return table.stop - table.start if isinstance(table, RowCut) else len(table)
+        return len(self.table)
 
 
 @record
@@ -219,7 +243,7 @@ class RowList(_ListRows):
 
     tag: Word
     space: Word | None  # VERTEX local|world
-    table: RowTable | RowCut
+    table: RowTable | RowCut[RowTable]
 
     if TYPE_CHECKING:
         @property
@@ -231,7 +255,7 @@ class PolygonSection(_ListRows):
     """POLYGON: the tag line and its rows (``rows``: a PolygonList)."""
 
     tag: Word
-    table: PolygonList | RowCut
+    table: PolygonList | RowCut[PolygonList]
 
     if TYPE_CHECKING:
         @property
@@ -376,6 +400,78 @@ def _token(source: SourceText, line: int, index: int) -> tuple[str, Span]:
     return source.line_text(line)[span.column - 1 : span.end_column - 1], span
 
 
+# --- the rows of many objects taken together, and what checks derive once ---------------------
+@record
+class Joined(Generic[T]):
+    """``rows`` holds the rows of ``objects``, object after object; ``starts[k]`` is the
+    first row of ``objects[k]`` (and ``starts[-1]`` the number of rows)."""
+
+    rows: T
+    objects: tuple[ObjectSection, ...]
+    starts: np.ndarray
+
+    def locate(self, rows: np.ndarray) -> Iterator[tuple[ObjectSection, int, int]]:
+        """For each joined row in ``rows`` (ascending): its object, its row in that object's
+        list, and the joined row itself."""
+        if len(self.objects) == 1:
+            only = self.objects[0]
+            for row in rows.tolist():
+                yield only, row, row
+            return
+        owners = np.searchsorted(self.starts, rows, side="right") - 1
+        starts = self.starts
+        for owner, row in zip(owners.tolist(), rows.tolist(), strict=True):
+            yield self.objects[owner], row - int(starts[owner]), row
+
+    def local_rows(self) -> np.ndarray:
+        """For each joined row, its row in its object's list."""
+        sizes = np.diff(self.starts)
+        return np.arange(int(self.starts[-1]), dtype=np.int64) - np.repeat(self.starts[:-1], sizes)
+
+    def per_row(self, values: Sequence[int]) -> np.ndarray:
+        """One value per object (in ``objects`` order) spread to each of its joined rows."""
+        return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
+
+    def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
+        """One value per object spread to each index of ``group`` (this table's polygons'
+        ``v``, ``n`` or ``t`` group). A joined table of one object gets a read-only broadcast of
+        its value: a big object costs no array the size of its indices."""
+        if len(self.objects) == 1:
+            return np.broadcast_to(np.int64(values[0]), group.index.shape)
+        return self.per_row(values)[group.rows_of_entries()]
+
+    def first_per_object(self, mask: np.ndarray) -> Iterator[tuple[ObjectSection, int, int, int]]:
+        """For each object with a True row in ``mask`` (one bool per joined row): the object,
+        its first such row, that row in the joined table, and how many other rows of it are True."""
+        rows = mask.nonzero()[0]
+        if not rows.size:
+            return
+        owners = np.searchsorted(self.starts, rows, side="right") - 1
+        first = np.flatnonzero(np.concatenate(([True], owners[1:] != owners[:-1])))
+        counts = np.diff(np.append(first, rows.size))
+        for k, count in zip(first.tolist(), counts.tolist(), strict=True):
+            owner, at = int(owners[k]), int(rows[k])
+            yield self.objects[owner], at - int(self.starts[owner]), at, count - 1
+
+
+class Derived:
+    """What the checks derive from a document once, for all of them: each field is made by
+    the function named beside it the first time a check asks, and kept (None, or empty,
+    until then). The document itself does not change; this is the part of it that fills in
+    as the rules run. (A plain slotted class, not a record: one fewer class to make at
+    start-up, and nothing compares or prints it.)"""
+
+    __slots__ = ("joined_rows", "joined_polygons", "content_verdicts", "skipped_lines")
+
+    def __init__(self) -> None:
+        # rtglint.model.joined.joined_rows: per list kind (vertex, color, normal, texcoord)
+        self.joined_rows: dict[str, tuple[Joined[RowTable], ...]] = {}
+        self.joined_polygons: tuple[Joined[PolygonList], ...] | None = None  # joined.joined_polygons
+        # rtglint.rules.flags.content_says: per flag name, what the whole file's content says
+        self.content_verdicts: dict[str, bool | None] = {}
+        self.skipped_lines: list[int] | None = None  # rtglint.rules.counts.undisturbed: sorted
+
+
 # --- the document ---------------------------------------------------------------------------
 @record
 class Document:
@@ -394,8 +490,11 @@ class Document:
     stream: Stream | None = None  # AnimRTG
     issues: tuple[Issue, ...] = ()  # found while reading and parsing (RTG0xx, RTG1xx)
     flag_map: dict[str, FlagLine] = field(default_factory=dict)
-    # what rules derive from the document once for all of them (rtglint.model.joined)
-    derived: dict[str, object] = field(default_factory=dict, compare=False, repr=False)
+    # per list kind, the tables the builder decoded in one go (rtglint.parse.rows.small_lists):
+    # joined tables as they are (rtglint.model.joined)
+    decoded_together: dict[str, tuple[Joined[Any], ...]] = field(default_factory=dict, compare=False,
+                                                                 repr=False)
+    derived: Derived = field(default_factory=Derived, compare=False, repr=False)
 
     # -- convenience ------------------------------------------------------------------------
     def flag(self, name: str) -> FlagLine | None:

@@ -2,86 +2,30 @@
 
 A check vectorised over one object's rows costs a few numpy calls per object, whatever its
 size: over 10^5 objects of one polygon each that is most of the time of the whole lint. The
-joined tables here (:class:`Joined`) hand such a check the rows of many objects at once: the
-objects that have a list of that kind, in order, an object with many rows alone (its own
-table, not copied) and runs of small ones joined into one table of at most
-:data:`BATCH_ROWS` rows. A check computes its mask over a joined table and asks
-:meth:`Joined.locate` which object, and which row of it, each flagged joined row is. The
-tables the builder decoded in one go are joined tables as they are; the others are made
-once per document; both are kept in ``Document.derived`` for every check that asks. Joined
-tables are in no particular order of objects; an object's rows of one kind are always in
-one joined table.
+joined tables made here (:class:`~rtglint.model.document.Joined`) hand such a check the
+rows of many objects at once: the objects that have a list of that kind, in order, an
+object with many rows alone (its own table, not copied) and runs of small ones joined into
+one table of at most :data:`BATCH_ROWS` rows. A check computes its mask over a joined table
+and asks :meth:`~rtglint.model.document.Joined.locate` which object, and which row of it,
+each flagged joined row is. The tables the builder decoded in one go
+(``Document.decoded_together``) are joined tables as they are; the others are made once per
+document; all are kept in ``Document.derived`` for every check that asks. Joined tables are
+in no particular order of objects; an object's rows of one kind are always in one joined
+table.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from typing import Generic, TypeVar
+from typing import Any
 
 import numpy as np
 
-from rtglint.model.document import Document, ObjectSection
+from rtglint.model.document import Document, Joined, ObjectSection
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-from rtglint.support.records import record
 
 ALONE_ROWS = 256  # an object with at least this many rows is a joined table of its own (no copy)
 BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
-
-T = TypeVar("T", RowTable, PolygonList)
-
-
-@record
-class Joined(Generic[T]):
-    """``rows`` holds the rows of ``objects``, object after object; ``starts[k]`` is the
-    first row of ``objects[k]`` (and ``starts[-1]`` the number of rows)."""
-
-    rows: T
-    objects: tuple[ObjectSection, ...]
-    starts: np.ndarray
-
-    def locate(self, rows: np.ndarray) -> Iterator[tuple[ObjectSection, int, int]]:
-        """For each joined row in ``rows`` (ascending): its object, its row in that object's
-        list, and the joined row itself."""
-        if len(self.objects) == 1:
-            only = self.objects[0]
-            for row in rows.tolist():
-                yield only, row, row
-            return
-        owners = np.searchsorted(self.starts, rows, side="right") - 1
-        starts = self.starts
-        for owner, row in zip(owners.tolist(), rows.tolist(), strict=True):
-            yield self.objects[owner], row - int(starts[owner]), row
-
-
-    def local_rows(self) -> np.ndarray:
-        """For each joined row, its row in its object's list."""
-        sizes = np.diff(self.starts)
-        return np.arange(int(self.starts[-1]), dtype=np.int64) - np.repeat(self.starts[:-1], sizes)
-
-    def per_row(self, values: Sequence[int]) -> np.ndarray:
-        """One value per object (in ``objects`` order) spread to each of its joined rows."""
-        return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
-
-    def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
-        """One value per object spread to each index of ``group`` (this table's polygons'
-        ``v``, ``n`` or ``t`` group). A joined table of one object gets a read-only broadcast of
-        its value: a big object costs no array the size of its indices."""
-        if len(self.objects) == 1:
-            return np.broadcast_to(np.int64(values[0]), group.index.shape)
-        return self.per_row(values)[group.rows_of_entries()]
-
-    def first_per_object(self, mask: np.ndarray) -> Iterator[tuple[ObjectSection, int, int, int]]:
-        """For each object with a True row in ``mask`` (one bool per joined row): the object,
-        its first such row, that row in the joined table, and how many other rows of it are True."""
-        rows = mask.nonzero()[0]
-        if not rows.size:
-            return
-        owners = np.searchsorted(self.starts, rows, side="right") - 1
-        first = np.flatnonzero(np.concatenate(([True], owners[1:] != owners[:-1])))
-        counts = np.diff(np.append(first, rows.size))
-        for k, count in zip(first.tolist(), counts.tolist(), strict=True):
-            owner, at = int(owners[k]), int(rows[k])
-            yield self.objects[owner], at - int(self.starts[owner]), at, count - 1
 
 
 def _table(obj: ObjectSection, attribute: str) -> RowTable | PolygonList | None:
@@ -91,33 +35,30 @@ def _table(obj: ObjectSection, attribute: str) -> RowTable | PolygonList | None:
     return listed.rows if listed is not None else None
 
 
-def joined_rows(doc: Document, attribute: str) -> Sequence[Joined[RowTable]]:
-    """Joined tables of the ``vertex``, ``color``, ``normal`` or ``texcoord`` rows of the objects
-    that have a non-empty such list."""
-    return _joined_tables(doc, attribute)  # type: ignore[return-value]
-
-
-def joined_polygons(doc: Document) -> Sequence[Joined[PolygonList]]:
-    """Joined tables of the POLYGON rows of the objects that have a non-empty POLYGON list."""
-    return _joined_tables(doc, "polygon")  # type: ignore[return-value]
-
-
-def _joined_tables(doc: Document, attribute: str) -> Sequence[Joined[RowTable] | Joined[PolygonList]]:
-    key = f"joins:{attribute}"
-    found = doc.derived.get(key)
+def joined_rows(doc: Document, attribute: str) -> tuple[Joined[RowTable], ...]:
+    """Joined tables of the ``vertex``, ``color``, ``normal`` or ``texcoord`` rows of the
+    objects that have a non-empty such list."""
+    made = doc.derived.joined_rows
+    found = made.get(attribute)
     if found is None:
-        found = doc.derived[key] = tuple(_make(doc, attribute))
-    return found  # type: ignore[return-value]
+        found = made[attribute] = tuple(_make(doc, attribute))
+    return found
 
 
-def _make(doc: Document, attribute: str) -> Iterator[Joined[RowTable] | Joined[PolygonList]]:
-    # Small lists the builder decoded together are joined tables as they are (parse.small_lists).
-    joined: Sequence[tuple[RowTable | PolygonList, tuple[ObjectSection, ...], np.ndarray]] = (
-        doc.derived.get(f"joined:{attribute}", ()))  # type: ignore[assignment]
+def joined_polygons(doc: Document) -> tuple[Joined[PolygonList], ...]:
+    """Joined tables of the POLYGON rows of the objects that have a non-empty POLYGON list."""
+    derived = doc.derived
+    found = derived.joined_polygons
+    if found is None:
+        found = derived.joined_polygons = tuple(_make(doc, "polygon"))
+    return found
+
+
+def _make(doc: Document, attribute: str) -> Iterator[Joined[Any]]:
     taken: set[int] = set()
-    for table, objects, starts in joined:
-        taken.update(obj.index for obj in objects)
-        yield Joined(table, objects, starts)  # type: ignore[arg-type]
+    for together in doc.decoded_together.get(attribute, ()):
+        taken.update(obj.index for obj in together.objects)
+        yield together
     run: list[tuple[ObjectSection, RowTable | PolygonList]] = []
     run_rows = 0
     for obj in doc.objects:
@@ -142,7 +83,7 @@ def _make(doc: Document, attribute: str) -> Iterator[Joined[RowTable] | Joined[P
         yield _joined(run)
 
 
-def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Joined[RowTable] | Joined[PolygonList]:
+def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Joined[Any]:
     objects = tuple(obj for obj, _ in run)
     sizes = np.fromiter((len(table) for _, table in run), dtype=np.int64, count=len(run))
     starts = np.zeros(len(run) + 1, dtype=np.int64)

@@ -21,6 +21,7 @@ from rtglint.model.document import (
     HeaderLine,
     HierarchyList,
     HierarchyNode,
+    Joined,
     Material,
     MaterialList,
     MaterialProperty,
@@ -224,13 +225,13 @@ class _Builder:
         self.small.decode()
         self.shared.decode()
         objects = tuple(parts.build() for parts in self.objects)
-        derived: dict[str, object] = {
-            f"joined:{name}": tuple((whole, tuple(objects[p.owner] for p in lists), starts)
-                                    for whole, lists, starts in joined)
+        decoded_together = {
+            name: tuple(Joined(whole, tuple(objects[p.owner] for p in lists), starts)
+                        for whole, lists, starts in joined)
             for name, joined in self.small.joined.items()
         }
         return Document(
-            derived=derived,
+            decoded_together=decoded_together,
             dialect=self.dialect,
             profile=self.profile,
             source=self.source,

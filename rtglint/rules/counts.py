@@ -32,12 +32,12 @@ SKIPPING_CODES = frozenset({"RTG101", "RTG102", "RTG104", "RTG105", "RTG407"})
 
 def _skipped_lines(doc: Document) -> list[int]:
     """The lines of the document's problems that made the parser skip lines, sorted."""
-    key = "counts:skipped-lines"
-    found = doc.derived.get(key)
+    derived = doc.derived
+    found = derived.skipped_lines
     if found is None:
-        found = doc.derived[key] = sorted(
+        found = derived.skipped_lines = sorted(
             issue.finding.span.line for issue in doc.issues if issue.code in SKIPPING_CODES)
-    return found  # type: ignore[return-value]
+    return found
 
 
 def undisturbed(doc: Document, first: int, last: int | None = None) -> bool:

@@ -209,10 +209,10 @@ def _tally(doc: Document, name: str) -> Tally:
 def content_says(doc: Document, name: str) -> bool | None:
     """Whether the whole file holds what flag ``name`` announces (True), holds none of it
     (False), or neither (None)."""
-    key = f"flags:content:{name}"
-    if key not in doc.derived:
-        doc.derived[key] = _tally(doc, name).verdict
-    return doc.derived[key]  # type: ignore[return-value]
+    verdicts = doc.derived.content_verdicts
+    if name not in verdicts:
+        verdicts[name] = _tally(doc, name).verdict
+    return verdicts[name]
 
 
 def _flag_fix(doc: Document, state: FlagState) -> Fix | None:

@@ -13,8 +13,8 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from rtglint.model.document import Document, ObjectSection, Real, TransformLine
-from rtglint.model.joined import Joined, joined_polygons, joined_rows
+from rtglint.model.document import Document, Joined, ObjectSection, Real, TransformLine
+from rtglint.model.joined import joined_polygons, joined_rows
 from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Finding, Related, pointer

@@ -10,12 +10,13 @@ from rtglint.model.document import (
     Count,
     Document,
     HierarchyNode,
+    Joined,
     Material,
     RowList,
     TextureEntry,
     Word,
 )
-from rtglint.model.joined import Joined, joined_polygons, joined_rows
+from rtglint.model.joined import joined_polygons, joined_rows
 from rtglint.model.rows import PolygonList, RowTable, unsigned
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Related, pointer

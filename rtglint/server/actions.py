@@ -68,14 +68,13 @@ def has_safe_fix(analysis: Analysis) -> bool:
 
 def fixed(analysis: Analysis) -> Fixed:
     """Every safe fix of the version applied (made once per version)."""
-    made = analysis.derived.get("fixed")
+    kept = analysis.kept
+    made = kept.fixed
     if made is None:
         path = analysis.buffer.path
         resources = FolderResources(Path(path).parent) if path else None
-        made = fix_bytes(analysis.buffer.data, analysis.path, analysis.options,
-                         resources=resources, first=analysis.linted)
-        analysis.derived["fixed"] = made
-    assert isinstance(made, Fixed)
+        made = kept.fixed = fix_bytes(analysis.buffer.data, analysis.path, analysis.options,
+                                      resources=resources, first=analysis.linted)
     return made
 
 

@@ -35,12 +35,28 @@ from rtglint.server.settings import ConfigProblem, ServerSettings
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
+    from lsprotocol import types
+
+    from rtglint.fixes.passes import Fixed
     from rtglint.model.document import Document
+    from rtglint.results.diagnostics import Diagnostic
+    from rtglint.server.sections import Section
 
 logger = logging.getLogger(__name__)
 
 DEBOUNCE = 0.3  # seconds after the last change before a lint starts
 T = TypeVar("T")
+
+
+@record(frozen=False, eq=False)
+class Kept:
+    """What the features make of one analysed version, each once: a field is made by the
+    function named beside it the first time a request needs it (None until then)."""
+
+    diagnostics: list[tuple[Diagnostic, types.Diagnostic]] | None = None  # diagnostics.lsp_diagnostics
+    sections: list[Section] | None = None  # symbols: the outline, for symbols and folds
+    fixed: Fixed | None = None  # actions.fixed: every safe fix applied
+    object_starts: list[int] | None = None  # targets: the first line of each object
 
 
 @record(eq=False)
@@ -59,7 +75,7 @@ class Analysis:
     lines: LineMap
     problem: ConfigProblem | None = None
     excluded: bool = False
-    derived: dict[str, object] = field(default_factory=dict)  # what features keep per version
+    kept: Kept = field(default_factory=Kept)  # what the features make of this version
 
     @property
     def version(self) -> int | None:

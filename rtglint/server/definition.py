@@ -15,7 +15,7 @@ def definition(analysis: Analysis, position: types.Position) -> list[types.Locat
     if document is None:
         return []
     line, column = analysis.lines.rtg((position.line, position.character))
-    target = target_at(document, line, column, analysis.derived)
+    target = target_at(document, line, column, analysis.kept)
     if target is None or target.location is None:
         return []
     return [types.Location(analysis.buffer.uri, lsp_range(analysis.lines.range(target.location)))]

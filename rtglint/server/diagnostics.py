@@ -54,11 +54,11 @@ def problem_diagnostic(problem: ConfigProblem, *, at: types.Range | None = None,
 def lsp_diagnostics(analysis: Analysis) -> list[tuple[Diagnostic, types.Diagnostic]]:
     """Each reported finding of ``analysis`` with its LSP diagnostic, in the report's order
     (made once per version)."""
-    made = analysis.derived.get("diagnostics")
+    kept = analysis.kept
+    made = kept.diagnostics
     if made is None:
-        made = _made(analysis)
-        analysis.derived["diagnostics"] = made
-    return made  # type: ignore[return-value]
+        made = kept.diagnostics = _made(analysis)
+    return made
 
 
 def _made(analysis: Analysis) -> list[tuple[Diagnostic, types.Diagnostic]]:

@@ -34,7 +34,7 @@ def hover(analysis: Analysis, position: types.Position) -> types.Hover | None:
     document = analysis.document
     if document is not None:
         line, column = analysis.lines.rtg((position.line, position.character))
-        target = target_at(document, line, column, analysis.derived)
+        target = target_at(document, line, column, analysis.kept)
         if target is not None:
             parts.append(target.text)
             spans.append(lsp_range(analysis.lines.range(target.span)))

@@ -31,23 +31,9 @@ from rtglint.reading.source import Span
 from rtglint.server.analysis import Analysis
 from rtglint.server.diagnostics import lsp_range
 from rtglint.server.positions import END_OF_LINE
-from rtglint.support.records import record
+from rtglint.server.sections import Section
 
 Kind = types.SymbolKind
-
-
-@record(frozen=False)
-class Section:
-    """One entry of the outline: its name, what it holds (``detail``), its lines
-    (``first``..``last``), the span of its name, and the sections inside it."""
-
-    name: str
-    kind: types.SymbolKind
-    first: int
-    last: int
-    selection: Span
-    detail: str = ""
-    children: list[Section] | None = None
 
 
 def _last(*lines: int | None) -> int:
@@ -206,11 +192,11 @@ def sections(document: Document) -> list[Section]:
 
 
 def _tree(analysis: Analysis) -> list[Section]:
-    made = analysis.derived.get("sections")
+    kept = analysis.kept
+    made = kept.sections
     if made is None:
-        made = sections(analysis.document) if analysis.document is not None else []
-        analysis.derived["sections"] = made
-    return made  # type: ignore[return-value]
+        made = kept.sections = sections(analysis.document) if analysis.document is not None else []
+    return made
 
 
 def _walk(found: Iterable[Section]) -> Iterable[Section]:

@@ -11,12 +11,15 @@ source; nothing is parsed again.
 from __future__ import annotations
 
 import bisect
-from collections.abc import MutableMapping
+from typing import TYPE_CHECKING
 
 from rtglint.model.document import Document, Material, ObjectSection, RowList, TextureEntry
 from rtglint.reading.source import Span
 from rtglint.rules.references import materials_by_index, textures_by_index
 from rtglint.support.records import record
+
+if TYPE_CHECKING:
+    from rtglint.server.analysis import Kept
 
 _LISTS = {"v": ("vertex", "VERTEX"), "n": ("normal", "NORMAL"), "t": ("texcoord", "TEXCOORD")}
 
@@ -31,13 +34,13 @@ class Target:
     location: Span | None
 
 
-def _object_at(document: Document, line: int, cache: MutableMapping[str, object]) -> ObjectSection | None:
+def _object_at(document: Document, line: int, kept: Kept | None) -> ObjectSection | None:
     """The object whose lines hold ``line``."""
-    starts = cache.get("object starts")
+    starts = kept.object_starts if kept is not None else None
     if starts is None:
         starts = [obj.start.span.line for obj in document.objects]
-        cache["object starts"] = starts
-    assert isinstance(starts, list)
+        if kept is not None:
+            kept.object_starts = starts
     at = bisect.bisect_right(starts, line) - 1
     if at < 0:
         return None
@@ -47,15 +50,14 @@ def _object_at(document: Document, line: int, cache: MutableMapping[str, object]
     return obj
 
 
-def target_at(document: Document, line: int, column: int,
-              cache: MutableMapping[str, object] | None = None) -> Target | None:
-    """What the token at RTG ``line:column`` names, if it is an index."""
-    cache = {} if cache is None else cache
+def target_at(document: Document, line: int, column: int, kept: Kept | None = None) -> Target | None:
+    """What the token at RTG ``line:column`` names, if it is an index (``kept``: what the
+    analysed version of ``document`` keeps for every request)."""
     token = document.source.token_at(line, column)
     if token is None:
         return None
     index, span = token
-    obj = _object_at(document, line, cache)
+    obj = _object_at(document, line, kept)
     if obj is None:
         return None
     uses = obj.uses_material

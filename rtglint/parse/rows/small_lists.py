@@ -8,7 +8,7 @@ lists of one kind (same width, same counter flag) are decoded in one bulk call o
 rows joined end to end (each list's text ends at a line end, so no row runs into the
 next), then cut back into one table per list (when a rule first asks for it: ``RowCut``), each
 row keeping its own line. The joined
-tables are kept too (``Document.derived``): the per-row rules check them as they are
+tables are kept too (``Document.decoded_together``): the per-row rules check them as they are
 (:mod:`rtglint.model.joined`). When the bulk
 decoder declines (some row needs a closer look), the lists are split in halves and each
 half tried again; a single list it declines is decoded on its own, row by row, where every
