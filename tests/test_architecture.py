@@ -170,3 +170,21 @@ def test_docs_rules_md_is_fresh() -> None:
     assert committed == render_markdown(), (
         "docs/rules.md is stale: run `python -m rtglint.rules.catalog docs/rules.md`"
     )
+
+
+# Inside rtglint/engine/, lowest first: the per-file lint; the worker pool and the result
+# cache, which both use it; the run loop, which uses all three.
+ENGINE_TIERS = {"rtglint.engine.file": 0, "rtglint.engine.pool": 1, "rtglint.engine.cache": 1,
+                "rtglint.engine.run": 2}
+
+
+def test_the_run_loop_sits_above_the_worker_pool_and_the_cache_which_both_use_the_per_file_lint() -> None:
+    graph = import_graph()
+    engine = {name: graph[name] & set(ENGINE_TIERS) for name in ENGINE_TIERS}
+    assert "rtglint.engine.file" in engine["rtglint.engine.pool"]
+    assert "rtglint.engine.file" in engine["rtglint.engine.cache"]
+    assert {"rtglint.engine.pool", "rtglint.engine.cache"} <= engine["rtglint.engine.run"]
+    wrong = [f"{name} imports {target}" for name, targets in sorted(engine.items())
+             for target in sorted(targets) if ENGINE_TIERS[target] >= ENGINE_TIERS[name]]
+    assert not wrong, "the engine's tiers are file < pool, cache < run:\n" + "\n".join(wrong)
+
