@@ -188,3 +188,15 @@ def test_the_run_loop_sits_above_the_worker_pool_and_the_cache_which_both_use_th
              for target in sorted(targets) if ENGINE_TIERS[target] >= ENGINE_TIERS[name]]
     assert not wrong, "the engine's tiers are file < pool, cache < run:\n" + "\n".join(wrong)
 
+
+def test_docs_architecture_md_names_every_stage_folder_in_the_order_of_the_layers() -> None:
+    """docs/architecture.md's table has one row per folder of LAYERS, in that order, and the
+    README's Layout table points to the page."""
+    import re
+
+    page = (ROOT / "docs" / "architecture.md").read_text(encoding="utf-8")
+    rows = re.findall(r"^\| `([a-z_]+)/` \|", page, re.M)
+    assert rows == LAYERS, f"docs/architecture.md names {rows}, LAYERS is {LAYERS}"
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    layout = readme[readme.index("## Layout"):]
+    assert "(docs/architecture.md)" in layout.split("\n## ")[0]
