@@ -43,13 +43,13 @@ from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from rtglint.config.options import STDIN_PATH, LintOptions
 from rtglint.engine.file import Linted, TooLarge, content_digest, read_limited
 from rtglint.reading.companions import Consulted, still_answered
 from rtglint.results.diagnostics import FileResult
 from rtglint.support.package_data import grammar_dir
 
 if TYPE_CHECKING:
-    from rtglint.config.options import LintOptions
     from rtglint.rules.selection import Selection
 
 CACHE_FORMAT = 1
@@ -188,7 +188,7 @@ class ResultCache:
 
     def get(self, path: str, options: LintOptions) -> FileResult | None:
         """The kept result of ``path`` when its bytes and companion answers are unchanged."""
-        if path == "-":
+        if path == STDIN_PATH:
             return None
         return self._lookup(self._entry(path, options), path, options.max_file_size)
 
@@ -218,7 +218,7 @@ class ResultCache:
         threads (hashing releases the GIL). The entries' names are computed first, here:
         they need the registry, which is not loaded by two threads at once."""
         lookups = [(self._entry(path, options), path, options.max_file_size)
-                   for path, options in tasks if path != "-"]
+                   for path, options in tasks if path != STDIN_PATH]
         if threads <= 1 or len(lookups) < 2 * threads:
             hits = [self._lookup(*lookup) for lookup in lookups]
         else:
@@ -232,14 +232,14 @@ class ResultCache:
             with ThreadPoolExecutor(threads, thread_name_prefix="rtglint-cache") as pool:
                 hits = [hit for found in pool.map(look_up, chunks) for hit in found]
         kept = iter(hits)
-        found = [None if path == "-" else next(kept) for path, _ in tasks]
+        found = [None if path == STDIN_PATH else next(kept) for path, _ in tasks]
         self.hits += sum(result is not None for result in found)
         return found
 
     def put(self, path: str, options: LintOptions, linted: Linted) -> None:
         """Keep ``linted`` (when it may be kept); a failure to write is remembered in
         :attr:`write_error`, never raised."""
-        if path == "-" or linted.digest is None or linted.consulted is None or self.write_error:
+        if path == STDIN_PATH or linted.digest is None or linted.consulted is None or self.write_error:
             return  # not to be kept; or the cache cannot be written (read-only, full)
         data = HEADER + pickle.dumps((linted.digest, linted.consulted, linted.result), protocol=5)
         entry = self._entry(path, options)
