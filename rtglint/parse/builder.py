@@ -45,7 +45,7 @@ from rtglint.parse.recovery import ParseResult, parse_text, token_span
 from rtglint.parse.rows import forked_chunks as split
 from rtglint.parse.rows.forked_lists import Deferred, SharedLists, size_of
 from rtglint.parse.rows.numeric import INT32_MAX, RowCheck, RowPiece
-from rtglint.parse.rows.small_lists import Pending, SmallLists, gatherable
+from rtglint.parse.rows.small_lists import GatheredList, SmallLists, gatherable
 from rtglint.parse.stream_columns import StreamColumns
 from rtglint.parse.whole_objects import BLOCK, ListText, ObjectText, UsesText
 from rtglint.reading.dialect import Dialect, Profile
@@ -79,8 +79,8 @@ class _ObjectParts:
     """An object section whose small lists are decoded with the document's others
     (:mod:`rtglint.parse.rows.small_lists`): built once their tables are there."""
 
-    lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]]
-    polygon: tuple[Word, PolygonList | Pending | Deferred] | None
+    lists: dict[str, tuple[Word, Word | None, RowTable | GatheredList | Deferred]]
+    polygon: tuple[Word, PolygonList | GatheredList | Deferred] | None
     start: Word
     name: Word | None
     counters: tuple[ObjectCounter, ...]
@@ -110,7 +110,7 @@ class _ObjectParts:
 
 
 def _table(table: object, kind: type[T]) -> T | RowCut:
-    found = table.table if isinstance(table, (Pending, Deferred)) else table
+    found = table.table if isinstance(table, (GatheredList, Deferred)) else table
     assert isinstance(found, (kind, RowCut))
     return found
 
@@ -391,8 +391,8 @@ class _Builder:
         """An object section from its words and rows (read whole or token by token)."""
         index = len(self.objects)
         path = pointer("objects", index)
-        lists: dict[str, tuple[Word, Word | None, RowTable | Pending | Deferred]] = {}
-        polygon: tuple[Word, PolygonList | Pending | Deferred] | None = None
+        lists: dict[str, tuple[Word, Word | None, RowTable | GatheredList | Deferred]] = {}
+        polygon: tuple[Word, PolygonList | GatheredList | Deferred] | None = None
         counters_on = self.flag_on("SHOW_INDEX_COUNTERS")
         for listed in text.lists:
             kind, tag, pieces = listed.kind, listed.tag, listed.pieces

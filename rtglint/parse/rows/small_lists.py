@@ -50,8 +50,9 @@ JOINED = CHUNK
 
 
 @record(frozen=False)
-class Pending:
-    """One list waiting for its table."""
+class GatheredList:
+    """One small list gathered to be decoded with the others of its kind: its rows token,
+    how its rows are checked, its object, and its table once decoded (None until then)."""
 
     piece: RowPiece
     check: RowCheck
@@ -68,7 +69,7 @@ class _Kind:
     # the values' dtype the list gets alone: float64 below SMALL (the row-by-row path), else
     # float32 for VERTEX and TEXCOORD (the bulk decoders, when every value fits)
     dtype: type[np.floating]
-    lists: list[Pending] = field(default_factory=list)
+    lists: list[GatheredList] = field(default_factory=list)
 
 
 def gatherable(pieces: Sequence[RowPiece]) -> bool:
@@ -81,17 +82,17 @@ def gatherable(pieces: Sequence[RowPiece]) -> bool:
             and piece.text.find("\x00", piece.start, piece.stop) < 0)
 
 
-def _groups(lists: list[Pending]) -> list[list[Pending]]:
+def _groups(lists: list[GatheredList]) -> list[list[GatheredList]]:
     """The lists in runs of at most :data:`JOINED` characters each (one list at least): a
     joined block's temporaries stay a few times that size, however many lists a file has."""
-    groups: list[list[Pending]] = []
+    groups: list[list[GatheredList]] = []
     size = JOINED
-    for pending in lists:
-        length = pending.piece.stop - pending.piece.start
+    for gathered in lists:
+        length = gathered.piece.stop - gathered.piece.start
         if size + length > JOINED:
             groups.append([])
             size = 0
-        groups[-1].append(pending)
+        groups[-1].append(gathered)
         size += length
     return groups
 
@@ -103,25 +104,25 @@ class SmallLists:
         self.dialect = dialect
         self.kinds: dict[tuple[str, int, int, bool, type[np.floating]], _Kind] = {}
         # per list kind: each table decoded in one go, its lists, and the first row of each
-        self.joined: dict[str, list[tuple[Table, list[Pending], np.ndarray]]] = {}
+        self.joined: dict[str, list[tuple[Table, list[GatheredList], np.ndarray]]] = {}
 
     def rows(self, name: str, piece: RowPiece, width: int, max_width: int, counters_on: bool,
-             check: RowCheck, owner: int) -> Pending:
+             check: RowCheck, owner: int) -> GatheredList:
         """A ``name`` list (vertex, color, normal, texcoord) of object ``owner``."""
         dtype = np.float64 if _small(piece) else check.value_dtype
         return self._add((name, width, max_width, counters_on, dtype), piece, check, owner)
 
-    def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck, owner: int) -> Pending:
+    def polygons(self, piece: RowPiece, counters_on: bool, check: RowCheck, owner: int) -> GatheredList:
         return self._add(("polygon", 0, 0, counters_on, np.float64), piece, check, owner)
 
     def _add(self, key: tuple[str, int, int, bool, type[np.floating]], piece: RowPiece, check: RowCheck,
-             owner: int) -> Pending:
+             owner: int) -> GatheredList:
         kind = self.kinds.get(key)
         if kind is None:
             kind = self.kinds[key] = _Kind(*key)
-        pending = Pending(piece, check, owner)
-        kind.lists.append(pending)
-        return pending
+        gathered = GatheredList(piece, check, owner)
+        kind.lists.append(gathered)
+        return gathered
 
     def decode(self) -> None:
         for kind in self.kinds.values():
@@ -129,7 +130,7 @@ class SmallLists:
                 self._decode(kind, group)
 
     # -- one kind --------------------------------------------------------------------------
-    def _decode(self, kind: _Kind, lists: list[Pending]) -> None:
+    def _decode(self, kind: _Kind, lists: list[GatheredList]) -> None:
         if len(lists) == 1:
             self._alone(kind, lists[0])
             return
@@ -144,8 +145,8 @@ class SmallLists:
             whole = _decode_polygon_block(joined, kind.counters_on, self.dialect)
         if whole is None or len(whole) == 0:
             if len(lists) <= _FEW:
-                for pending in lists:
-                    self._alone(kind, pending)
+                for gathered in lists:
+                    self._alone(kind, gathered)
                 return
             half = len(lists) // 2
             self._decode(kind, lists[:half])
@@ -162,14 +163,14 @@ class SmallLists:
         whole = replace(whole, lines=lines)
         self.joined.setdefault(kind.name, []).append((whole, lists, starts))
         bounds = starts.tolist()
-        for k, pending in enumerate(lists):
-            pending.table = RowCut(whole, bounds[k], bounds[k + 1])
+        for k, gathered in enumerate(lists):
+            gathered.table = RowCut(whole, bounds[k], bounds[k + 1])
 
-    def _alone(self, kind: _Kind, pending: Pending) -> None:
+    def _alone(self, kind: _Kind, gathered: GatheredList) -> None:
         if kind.width:
-            pending.table = decode_rows([pending.piece], kind.width, counters_on=kind.counters_on,
-                                        check=pending.check, max_width=kind.max_width)
+            gathered.table = decode_rows([gathered.piece], kind.width, counters_on=kind.counters_on,
+                                        check=gathered.check, max_width=kind.max_width)
         else:
-            pending.table = decode_polygons([pending.piece], counters_on=kind.counters_on,
-                                            check=pending.check)
+            gathered.table = decode_polygons([gathered.piece], counters_on=kind.counters_on,
+                                            check=gathered.check)
 
