@@ -567,48 +567,6 @@ def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pyt
     assert _findings(path) == one
 
 
-@pytest.mark.parametrize("name", ["clean", "findings", "bad_row"])
-def test_rules_shared_with_a_child_give_the_findings_of_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                                            name: str) -> None:
-    path = tmp_path / "big.rtg"
-    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))[name].encode())
-    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1 << 60)
-    one = _findings(path)
-    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
-    shares = _calls(monkeypatch, forking, "share")
-    assert _findings(path) == one
-    assert shares and _counts(shares)[-1] > 20, "the rules were not shared"
-
-
-def test_a_rule_that_fails_in_the_child_is_run_and_reported_here(tmp_path: Path,
-                                                                monkeypatch: pytest.MonkeyPatch) -> None:
-    import os
-    import time
-
-    path = tmp_path / "big.rtg"
-    path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
-    real = engine._check
-    parent = os.getpid()
-
-    failed = tmp_path / "failed"
-
-    def failing_there(rule, doc, ctx):  # type: ignore[no-untyped-def]
-        if os.getpid() != parent:  # every rule fails in the child
-            with open(failed, "a") as out:
-                out.write(rule.code + "\n")
-            raise RuntimeError("a bug seen only in the child")
-        time.sleep(0.002)  # and this process is slow: the child takes its share
-        return real(rule, doc, ctx)
-
-    monkeypatch.setattr(engine, "_check", failing_there)
-    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1 << 60)
-    one = _findings(path)
-    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
-    assert _findings(path) == one
-    assert any(code == "RTG604" for code, _, _ in one)
-    assert failed.read_text().split(), "the child ran no rule"
-
-
 @pytest.mark.parametrize("trouble", ["fork", "lock", "thread"])
 def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                           small_thresholds: None, trouble: str) -> None:
@@ -627,7 +585,6 @@ def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkey
     expected = _findings(path)
     monkeypatch.setattr(split, "SPLIT_AT", 4096)
     monkeypatch.setattr(shared_lists, "SHARE_AT", 4096)
-    monkeypatch.setattr(engine, "SHARE_RULES_AT", 1)
     monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
 
     def refused(*args: object, **kwargs: object) -> None:

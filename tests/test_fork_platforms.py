@@ -3,7 +3,7 @@ macOS and Windows rtglint lints a big file in one process, and its JSON report i
 forked run's, byte for byte.
 
 The inputs are big enough for the real thresholds (none is lowered here): a 5 MiB file of
-12 objects (its lists and its rules shared with a child) and a 33 MiB one (its reading
+12 objects (its lists shared with a child) and a 33 MiB one (its reading
 pass in two processes too), each with findings in rows and polygons of the first and last
 objects, a bad row among them.
 """

@@ -12,7 +12,6 @@ import hashlib
 import os
 import stat
 from collections.abc import Iterable, Iterator, Sequence
-from contextlib import closing
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -25,7 +24,6 @@ from rtglint.reading.findings import Finding, Issue
 from rtglint.reading.source import Buffer, SourceText, Span, read_range
 from rtglint.results.diagnostics import Diagnostic, FileResult
 from rtglint.rules.registry import Resources, Rule, RuleContext, checks_for, get
-from rtglint.support import forking
 from rtglint.support.gc_pause import collector_paused
 from rtglint.support.records import record
 
@@ -150,9 +148,9 @@ def _lint_bytes(
         diagnostics.extend(_stamp_issue(issue, options) for issue in document.issues)
         context = RuleContext(dialect=dialect, profile=profile, resources=resources)
         rules = [rule for rule in checks_for(dialect) if options.selection.enabled(rule)]
-        for rule, found in _rule_findings(rules, document, context, share_out=len(data) >= SHARE_RULES_AT):
+        for rule in rules:
             try:
-                for finding in found if found is not None else _check(rule, document, context):
+                for finding in _check(rule, document, context):
                     diagnostics.append(stamp(rule, finding, options))
             except Exception as error:  # a bug in one rule must not hide the others
                 diagnostics.append(_internal_error(f"rule {rule.code} ({rule.name})", error, options))
@@ -167,29 +165,9 @@ def _lint_bytes(
         return _result(path, dialect, profile, diagnostics, options), None
 
 
-SHARE_RULES_AT = 1 << 22  # the rules over a file of 4 MiB or more run in two processes
-
-
 def _check(rule: Rule, document: Document, context: RuleContext) -> Iterator[Finding]:
     assert rule.check is not None
     return rule.check(document, context)
-
-
-def _rule_findings(rules: Sequence[Rule], document: Document, context: RuleContext, *, share_out: bool
-                   ) -> Iterator[tuple[Rule, list[Finding] | None]]:
-    """Each rule, in registry order, with the findings a forked child found for it, or None:
-    run it here, as the iteration reaches it. With ``share_out`` (a big file) the rules are
-    shared out with a forked child (:func:`rtglint.support.forking.share`): this process
-    takes them from the front, the child from the back, each as fast as it goes; a rule
-    that fails there (or every rule, where no child can be had) is run here, where its
-    error is reported."""
-    if not share_out or len(rules) < 2:
-        for rule in rules:
-            yield rule, None
-        return
-    with closing(forking.share(len(rules), lambda k: list(_check(rules[k], document, context)))) as found:
-        for k, findings in found:
-            yield rules[k], findings
 
 
 def _stamp_issue(issue: Issue, options: LintOptions) -> Diagnostic:

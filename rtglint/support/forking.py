@@ -3,7 +3,7 @@ included) without a copy, and sends back what it made through a pipe, numpy arra
 (pickle protocol 5, the buffers after the pickle, never inside it).
 
 :func:`usable` alone decides whether a child may be forked, and every forked path asks it
-(the engine's rules, the reading pass, the row decoders): on Linux only, the platform these
+(the reading pass, the row decoders): on Linux only, the platform these
 paths are tested on, and only while this process runs no other thread. Elsewhere, and
 whenever it says no, the work is done in this process, with the same result.
 """
