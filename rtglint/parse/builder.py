@@ -22,6 +22,7 @@ from rtglint.model.document import (
     HeaderLine,
     HierarchyList,
     HierarchyNode,
+    Joined,
     Material,
     MaterialList,
     MaterialProperty,
@@ -223,13 +224,13 @@ class _Builder:
                         self.object_text(text)
         self.lists.decode()
         objects = tuple(parts.build() for parts in self.objects)
-        derived: dict[str, object] = {
-            f"joined:{name}": tuple((whole, tuple(objects[p.owner] for p in lists), starts)
-                                    for whole, lists, starts in joined)
+        decoded_together = {
+            name: tuple(Joined(whole, tuple(objects[p.owner] for p in lists), starts)
+                        for whole, lists, starts in joined)
             for name, joined in self.lists.joined.items()
         }
         return Document(
-            derived=derived,
+            decoded_together=decoded_together,
             dialect=self.dialect,
             profile=self.profile,
             source=self.source,
