@@ -13,10 +13,10 @@ import pytest
 from rtglint.config.options import LintOptions
 from rtglint.engine import file as engine
 from rtglint.engine.file import lint_path
-from rtglint.parse.rows import chunks_in_two, lists_in_two, pieces, routes
+from rtglint.parse.rows import chunks_in_two, lists_in_two
 from rtglint.reading import decode as reading
 from rtglint.reading import file_bytes
-from rtglint.support import forking
+from rtglint.support import forking, tuning
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 import generate  # noqa: E402
@@ -44,10 +44,10 @@ def _calls(monkeypatch: pytest.MonkeyPatch, owner: object, name: str) -> list[tu
 
 @pytest.fixture
 def small_thresholds(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
-    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
-    monkeypatch.setattr(pieces, "CHUNK", 4096)
+    monkeypatch.setattr(tuning, "MAP_AT", 1)
+    monkeypatch.setattr(tuning, "ELIDE_LISTS_FROM", 64)
+    monkeypatch.setattr(tuning, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(tuning, "CHUNK", 4096)
 
 
 def _variants(base: str) -> dict[str, str]:
@@ -77,7 +77,7 @@ def _variant_and_findings(path: Path, monkeypatch: pytest.MonkeyPatch, name: str
     the ordinary way (never elided)."""
     text = _variants(generate.maya(2000, objects=objects).replace("\r\n", "\n"))[name]
     path.write_bytes(text.encode("latin-1"))
-    monkeypatch.setattr(reading, "ELIDE_FILES_FROM", 1 << 60)
+    monkeypatch.setattr(tuning, "ELIDE_FILES_FROM", 1 << 60)
     expected = _findings(path)
     if name in ("findings", "bad_row", "stray_tag"):
         assert expected
@@ -91,12 +91,12 @@ def test_elided_path_gives_the_same_findings(tmp_path: Path, monkeypatch: pytest
     path = tmp_path / "big.rtg"
     _, expected = _variant_and_findings(path, monkeypatch, name)
     if loaded == "mapped":
-        monkeypatch.setattr(file_bytes, "MAP_AT", 1)
+        monkeypatch.setattr(tuning, "MAP_AT", 1)
     else:  # read into bytes, and elided all the same
-        monkeypatch.setattr(reading, "ELIDE_FILES_FROM", 1)
-    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
-    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
-    monkeypatch.setattr(pieces, "CHUNK", 4096)
+        monkeypatch.setattr(tuning, "ELIDE_FILES_FROM", 1)
+    monkeypatch.setattr(tuning, "ELIDE_LISTS_FROM", 64)
+    monkeypatch.setattr(tuning, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(tuning, "CHUNK", 4096)
     if loaded == "read" and name != "no_final_newline":
         source = reading.decode(path.read_bytes(), str(path)).source
         assert source is not None and source.elided
@@ -127,9 +127,9 @@ def test_pa20_and_rtg18_take_the_elided_path_with_the_same_findings(
     for name, text in texts.items():
         (tmp_path / name).write_text(text)
         expected[name] = _findings(tmp_path / name)
-    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
-    monkeypatch.setattr(pieces, "CHUNK", 8192)
+    monkeypatch.setattr(tuning, "MAP_AT", 1)
+    monkeypatch.setattr(tuning, "ELIDE_LISTS_FROM", 64)
+    monkeypatch.setattr(tuning, "CHUNK", 8192)
     for name in texts:
         assert _findings(tmp_path / name) == expected[name]
 
@@ -140,8 +140,8 @@ def test_a_mapped_file_without_big_lists_is_decoded_whole_with_the_same_findings
     # many objects whose lists are all below HOLLOW_AT: nothing to leave out
     path = tmp_path / "many.rtg"
     text, expected = _variant_and_findings(path, monkeypatch, name, objects=40)
-    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(tuning, "MAP_AT", 1)
+    monkeypatch.setattr(tuning, "PASS_CHUNK", 4096)
     with open(path, "rb") as handle:
         data = file_bytes.load(handle, path.stat().st_size)
     decoded = reading.decode(data, str(path))
@@ -176,9 +176,9 @@ def test_the_reading_pass_in_two_processes_reads_what_one_reads(
     variants["control"] = clean[: len(clean) * 3 // 4] + "\x01" + clean[len(clean) * 3 // 4 :]
     path = tmp_path / "big.rtg"
     path.write_bytes(variants[name].encode("latin-1"))
-    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SPLIT_PASS_AT", 1 << 60)
     one = _read(path)
-    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_PASS_AT", 4096)
     from rtglint.support import forking
 
     forks = _calls(monkeypatch, forking, "Forked")
@@ -192,9 +192,9 @@ def test_a_reading_pass_child_that_fails_leaves_its_half_to_this_process(
 
     path = tmp_path / "big.rtg"
     path.write_bytes(generate.maya(2000).replace("\r\n", "\n").encode())
-    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SPLIT_PASS_AT", 1 << 60)
     one = _read(path)
-    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_PASS_AT", 4096)
     parent = os.getpid()
     real = reading._pass
 
@@ -323,13 +323,13 @@ def test_vertex_values_are_float32_unless_too_large(tmp_path: Path, small_thresh
 
 @pytest.fixture
 def two_processes(monkeypatch: pytest.MonkeyPatch, small_thresholds: None) -> None:
-    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 4096)
 
 
 def _lint_many_ways(path: Path, monkeypatch: pytest.MonkeyPatch) -> list[list[tuple[object, ...]]]:
     out = []
     for at in (1 << 60, 4096):
-        monkeypatch.setattr(routes, "SPLIT_AT", at)
+        monkeypatch.setattr(tuning, "SPLIT_AT", at)
         out.append(_findings(path))
     return out
 
@@ -360,9 +360,9 @@ def _split_and_expected(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tupl
     """A file with findings, its findings in one process, and lists split from now on."""
     path = tmp_path / "big.rtg"
     path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
-    monkeypatch.setattr(routes, "SPLIT_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 1 << 60)
     expected = _findings(path)
-    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 4096)
     return path, expected
 
 
@@ -486,9 +486,9 @@ def test_many_tag_lines_go_the_ordinary_way(tmp_path: Path, monkeypatch: pytest.
     path = tmp_path / "tags.rtg"
     path.write_bytes(b"HEADER_TITLE x\n" + b"A\n" * 20000 + b"OBJECT_START o\nVERTEX\n" + b"  1 2 3\n" * 3000)
     expected = _findings(path)
-    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 64)
-    monkeypatch.setattr(reading, "PASS_CHUNK", 4096)
+    monkeypatch.setattr(tuning, "MAP_AT", 1)
+    monkeypatch.setattr(tuning, "ELIDE_LISTS_FROM", 64)
+    monkeypatch.setattr(tuning, "PASS_CHUNK", 4096)
     with open(path, "rb") as handle:
         source = reading.decode(file_bytes.load(handle, path.stat().st_size), str(path)).source
     assert source is not None and len(source.elided) == 1
@@ -520,10 +520,10 @@ def test_the_lists_of_many_objects_shared_with_a_child_give_the_findings_of_one(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, small_thresholds: None, name: str) -> None:
     path = tmp_path / "many.rtg"
     path.write_bytes(_many_objects(name).encode())
-    monkeypatch.setattr(routes, "SHARE_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SHARE_AT", 1 << 60)
     one = _findings(path)
     assert (name == "clean") == (not one)
-    monkeypatch.setattr(routes, "SHARE_AT", 4096)
+    monkeypatch.setattr(tuning, "SHARE_AT", 4096)
     shares = _calls(monkeypatch, forking, "share")
     assert _findings(path) == one
     assert shares and max(_counts(shares)) >= 12, "the lists were not shared"
@@ -535,9 +535,9 @@ def test_a_list_the_child_fails_is_decoded_here(tmp_path: Path, monkeypatch: pyt
 
     path = tmp_path / "many.rtg"
     path.write_bytes(_many_objects("bad_rows").encode())
-    monkeypatch.setattr(routes, "SHARE_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SHARE_AT", 1 << 60)
     one = _findings(path)
-    monkeypatch.setattr(routes, "SHARE_AT", 4096)
+    monkeypatch.setattr(tuning, "SHARE_AT", 4096)
     parent = os.getpid()
     real = lists_in_two._in_child
     calls = [0]
@@ -566,9 +566,9 @@ def test_without_a_second_process_everything_is_done_here(tmp_path: Path, monkey
     path = tmp_path / "big.rtg"
     path.write_bytes(_variants(generate.maya(2000).replace("\r\n", "\n"))["findings"].encode())
     expected = _findings(path)
-    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
-    monkeypatch.setattr(routes, "SHARE_AT", 4096)
-    monkeypatch.setattr(reading, "SPLIT_PASS_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 4096)
+    monkeypatch.setattr(tuning, "SHARE_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_PASS_AT", 4096)
 
     def refused(*args: object, **kwargs: object) -> None:
         raise OSError(errno.EAGAIN if trouble == "fork" else errno.ENOSYS, "refused")
@@ -687,9 +687,9 @@ def test_rows_placed_by_two_processes_are_the_rows_of_one(tmp_path: Path, monkey
     variants["blank_lines_after"] = "\n".join(after)
     path = tmp_path / "big.rtg"
     path.write_bytes(variants[name].encode("latin-1"))
-    monkeypatch.setattr(routes, "SPLIT_AT", 1 << 60)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 1 << 60)
     one = _tables(path)
-    monkeypatch.setattr(routes, "SPLIT_AT", 4096)
+    monkeypatch.setattr(tuning, "SPLIT_AT", 4096)
     calls = _calls(monkeypatch, chunks_in_two, "placed_in_two")
     two = _tables(path)
     owners = [None if table is None else _owner(table.values) for _, table in calls]  # type: ignore[attr-defined]
@@ -719,8 +719,8 @@ def test_scattered_reads_of_a_map_drop_the_folios_around_them(
     text = generate.maya(30000, objects=60).replace("\r\n", "\n")  # 7 MB: more than 2 x 2 MiB
     path = tmp_path / "many.rtg"
     path.write_bytes(text.encode())
-    monkeypatch.setattr(file_bytes, "MAP_AT", 1)
-    monkeypatch.setattr(reading, "ELIDE_LISTS_FROM", 4096)
+    monkeypatch.setattr(tuning, "MAP_AT", 1)
+    monkeypatch.setattr(tuning, "ELIDE_LISTS_FROM", 4096)
     drops = _calls(monkeypatch, file_bytes, "drop_pages")
     with open(path, "rb") as handle:
         data = file_bytes.load(handle, path.stat().st_size)

@@ -18,6 +18,7 @@ from rtglint.parse.rows.pieces import RowBlock, RowCheck, RowForm, RowPiece
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Issue
 from rtglint.reading.source import SourceText
+from rtglint.support import tuning
 
 
 def _check(text: str, tag: str, terminal: str, dialect: Dialect = Dialect.RTG20) -> tuple[RowCheck, list[Issue]]:
@@ -117,7 +118,7 @@ def test_small_lists_take_the_row_by_row_path_with_the_same_result(monkeypatch: 
     block = block[: block.rfind("\n") + 1]
     check, _ = _check(block, "POLYGON", "POLYGON_ROW")
     small = decode_polygons([RowPiece(block, 1)], counters_on=False, check=check)
-    monkeypatch.setattr(routes, "SMALL", 0)
+    monkeypatch.setattr(tuning, "SMALL", 0)
     _equal(decode_polygons([RowPiece(block, 1)], counters_on=False, check=check), small)
 
 
@@ -129,7 +130,7 @@ def test_chunking_changes_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     polygons_piece = RowPiece(MAYA_POLYGONS, 1)
     pcheck, _ = _check(MAYA_POLYGONS, "POLYGON", "POLYGON_ROW")
     polygons = decode_polygons([polygons_piece], counters_on=False, check=pcheck)
-    monkeypatch.setattr(pieces, "CHUNK", 97)
+    monkeypatch.setattr(tuning, "CHUNK", 97)
     assert len(list(pieces.chunks([piece]))) > 10
     _equal(decode_rows([piece], 3, counters_on=False, check=check), whole)
     _equal(decode_polygons([polygons_piece], counters_on=False, check=pcheck), polygons)

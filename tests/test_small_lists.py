@@ -94,11 +94,10 @@ def _medium_body(rows: int, odd: bytes = b"") -> bytes:
 
 
 def test_lists_of_a_few_kilobytes_keep_the_dtype_they_get_alone():
-    from rtglint.parse.rows.gathered import GATHER_BELOW
-    from rtglint.parse.rows.routes import SMALL
+    from rtglint.support import tuning
 
     body = _medium_body(120)
-    assert SMALL < body.index(b"TEXCOORD") < GATHER_BELOW  # the VERTEX list: gathered, not small
+    assert tuning.SMALL < body.index(b"TEXCOORD") < tuning.GATHER_BELOW  # the VERTEX list: gathered, not small
     data = _objects([body] * 30 + [_medium_body(20)] * 5)
     assert_same_document(data)
     doc = _build(data, None)
@@ -118,14 +117,14 @@ def test_a_value_float32_cannot_hold_among_gathered_lists():
 
 
 def test_the_lists_of_a_kind_are_joined_in_blocks_of_at_most_joined_characters(monkeypatch):
-    from rtglint.parse.rows import gathered
+    from rtglint.support import tuning
 
     body = (b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\n"
             b"POLYGON\n3 v 0 1 2 n 0 1 2\n")
     bad = b"VERTEX\n0 0 0\n1 x 0\n0 1 0\nPOLYGON\n3 v 0 1 q\n"
     data = _objects([body] * 40 + [bad] + [body] * 40)
     whole = _build(data, None)
-    monkeypatch.setattr(gathered, "JOINED", 100)  # a few lists a block
+    monkeypatch.setattr(tuning, "JOINED", 100)  # a few lists a block
     assert_same_document(data)
     doc = _build(data, None)
     assert doc is not None and whole is not None

@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 
 from rtglint.model.document import Document
-from rtglint.parse import stream_columns as stream_module
 from rtglint.parse.builder import parse_document
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Finding, Related
 from rtglint.reading.source import SourceText, Span
 from rtglint.rules.animation import CHANNELS, stream_frame_range
 from rtglint.rules.registry import RuleContext, get
+from rtglint.support import tuning
 
 TOKEN = re.compile(r"[^ \t\r\n]+")
 KNOWN = sorted(CHANNELS)
@@ -154,7 +154,7 @@ def random_stream(seed: int) -> str:
 @pytest.mark.parametrize("seed", range(60))
 def test_stream_rules_find_what_a_plain_reading_of_the_lines_finds(seed: int,
                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(stream_module, "BATCH", 1 + seed % 7)  # lines converted in several batches
+    monkeypatch.setattr(tuning, "STREAM_LINES_AT_ONCE", 1 + seed % 7)  # lines converted several times
     doc = parse(random_stream(seed))
     lines = plain_lines(doc)
     assert doc.stream is not None and len(doc.stream) == len(lines)

@@ -38,16 +38,13 @@ from typing import TYPE_CHECKING, Any
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import Linted, file_size, internal_error, lint_file
 from rtglint.rules.registry import RULE_MODULES
-from rtglint.support.tuning import FILE_WEIGHT
+from rtglint.support.tuning import BATCH_SHARE, FILE_WEIGHT, MAX_BATCH_FILES, MIN_BATCH_WORK
 
 if TYPE_CHECKING:
     from multiprocessing.context import BaseContext
 
 # what the forkserver imports once, for every worker forked from it
 PRELOAD = ("rtglint.engine.pool", "rtglint.parse.builder", *RULE_MODULES)
-BATCH_SHARE = 4  # a batch is at most 1/(workers × BATCH_SHARE) of the work still to send
-MAX_BATCH_FILES = 64
-MIN_BATCH_WORK = 1 << 20  # bytes, with FILE_WEIGHT for each file
 CRASH = "the worker process died while linting this file (a crash in native code or a kill)"
 
 Task = tuple[str, LintOptions]

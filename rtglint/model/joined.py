@@ -5,7 +5,7 @@ size: over 10^5 objects of one polygon each that is most of the time of the whol
 joined tables made here (:class:`~rtglint.model.document.Joined`) hand such a check the
 rows of many objects at once: the objects that have a list of that kind, in order, an
 object with many rows alone (its own table, not copied) and runs of small ones joined into
-one table of at most :data:`BATCH_ROWS` rows. A check computes its mask over a joined table
+one table of at most :data:`~rtglint.support.tuning.JOINED_ROWS` rows. A check computes its mask over a joined table
 and asks :meth:`~rtglint.model.document.Joined.locate` which object, and which row of it,
 each flagged joined row is. The tables the builder decoded in one go
 (``Document.decoded_together``) are joined tables as they are; the others are made once per
@@ -23,9 +23,7 @@ import numpy as np
 
 from rtglint.model.document import Document, Joined, ObjectSection
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-
-ALONE_ROWS = 256  # an object with at least this many rows is a joined table of its own (no copy)
-BATCH_ROWS = 1 << 16  # small objects are joined up to this many rows
+from rtglint.support.tuning import ALONE_ROWS, JOINED_ROWS
 
 
 def _table(obj: ObjectSection, attribute: str) -> RowTable | PolygonList | None:
@@ -74,7 +72,7 @@ def _make(doc: Document, attribute: str) -> Iterator[Joined[Any]]:
                 run, run_rows = [], 0
             yield Joined(table, (obj,), np.array([0, size], dtype=np.int64))
             continue
-        if run_rows + size > BATCH_ROWS:
+        if run_rows + size > JOINED_ROWS:
             yield _joined(run)
             run, run_rows = [], 0
         run.append((obj, table))

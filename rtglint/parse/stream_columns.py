@@ -1,9 +1,10 @@
 """The lines of an AnimRTG stream put together column by column (:class:`StreamColumns`).
 
 A stream line ``0001.0: X_Rotate 1.58 Y_Rotate 0.928`` adds one entry to the per-line
-columns (its line, its frame) and one per channel/value pair to the others. Lines are
-taken in batches of :data:`BATCH`, converted a column at a time into typed arrays, so a
-stream of a million frames never holds a Python object per number or per token.
+columns (its line, its frame) and one per channel/value pair to the others. The lines'
+tokens are converted ``tuning.STREAM_LINES_AT_ONCE`` lines at a time, a column at a time,
+into typed arrays, so a stream of a million frames never holds a Python object per number
+or per token.
 """
 
 from __future__ import annotations
@@ -14,8 +15,7 @@ from itertools import chain
 import numpy as np
 
 from rtglint.model.document import Stream
-
-BATCH = 1 << 12  # lines read before their numbers are converted: a bounded list of tokens
+from rtglint.support import tuning
 
 
 class StreamColumns:
@@ -28,20 +28,20 @@ class StreamColumns:
         self.channels = array("i")
         self.values = array("d")
         self.codes: dict[str, int] = {}  # channel names, in the order they first appear
-        self._batch: list[list[str]] = []
-        self._batch_lines: list[int] = []
+        self._unconverted: list[list[str]] = []
+        self._unconverted_lines: list[int] = []
 
     def add(self, line: int, tokens: list[str]) -> None:
         """Line ``line``: ``<frame>: <Channel> <value> …`` as its tokens."""
-        self._batch.append(tokens)
-        self._batch_lines.append(line)
-        if len(self._batch) >= BATCH:
+        self._unconverted.append(tokens)
+        self._unconverted_lines.append(line)
+        if len(self._unconverted) >= tuning.STREAM_LINES_AT_ONCE:
             self._convert()
 
     def _convert(self) -> None:
-        rows, self._batch = self._batch, []
-        self.lines.extend(self._batch_lines)
-        self._batch_lines = []
+        rows, self._unconverted = self._unconverted, []
+        self.lines.extend(self._unconverted_lines)
+        self._unconverted_lines = []
         self.frames.extend([float(tokens[0][:-1]) for tokens in rows])
         self.counts.extend([len(tokens) // 2 for tokens in rows])
         names = list(chain.from_iterable(tokens[1::2] for tokens in rows))

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 from rtglint.reading.file_bytes import Buffer, drop_pages, read_range
 from rtglint.reading.findings import Edit, Finding, Fix, Issue
 from rtglint.reading.source import SourceText, Span
+from rtglint.support import tuning
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
@@ -60,18 +61,15 @@ def _escaped(raw: bytes) -> str:
     return "".join(f"\\x{b:02x}" for b in raw)
 
 
-ELIDE_FILES_FROM = 1 << 20  # files from 1 MiB on are decoded elided where they allow
-ELIDE_LISTS_FROM = 1 << 18  # a list's rows from 256 KiB on are left out of an elided text
-PASS_CHUNK = 1 << 20  # the reading pass looks at 1 MiB at a time
 _NOT_BLANK = re.compile(rb"[^ \t]")
 
 
 def decode(data: Buffer, path: str, *, elide_lists_from: int | None = None) -> DecodedText:
     """Decode ``data`` for parsing, reporting RTG002, RTG003 and RTG005 as issues. A memory
-    map, ``data`` of :data:`ELIDE_FILES_FROM` bytes or more, or ``elide_lists_from`` (in
+    map, ``data`` of ``tuning.ELIDE_FILES_FROM`` bytes or more, or ``elide_lists_from`` (in
     tests) asks for an elided text where the file allows one."""
-    if isinstance(data, mmap.mmap) or len(data) >= ELIDE_FILES_FROM or elide_lists_from is not None:
-        decoded = elided_text(data, path, elide_lists_from or ELIDE_LISTS_FROM)
+    if isinstance(data, mmap.mmap) or len(data) >= tuning.ELIDE_FILES_FROM or elide_lists_from is not None:
+        decoded = elided_text(data, path, elide_lists_from)
         if decoded is not None:
             return decoded
         data = data[:]  # anything unusual goes the ordinary way
@@ -115,13 +113,10 @@ def decode(data: Buffer, path: str, *, elide_lists_from: int | None = None) -> D
     return DecodedText(SourceText(text, path), issues)
 
 
-_COUNT_WITH_NUMPY_AT = 1 << 16  # bytes.count is slow on frequent bytes; numpy's set-up costs below this
-
-
 def _line_ends(data: bytes) -> tuple[int, int, int]:
     """The CRs of ``data``, the CRs not followed by LF, and the LFs (0 when there is no CR:
     not needed then)."""
-    if len(data) < _COUNT_WITH_NUMPY_AT:
+    if len(data) < tuning.COUNT_WITH_NUMPY_AT:
         carriage_returns = data.count(b"\r")
         if not carriage_returns:
             return 0, 0, 0
@@ -196,10 +191,12 @@ def _line_end_fix(data: bytes, wanted: bytes) -> Fix:
     return Fix.safe(f"end every line with {_LINE_END_NAMES[wanted]}", edits)
 
 
-def elided_text(data: Buffer, path: str, elide_lists_from: int = ELIDE_LISTS_FROM) -> DecodedText | None:
-    """The elided text of ``data`` (its whole text where no list is worth leaving out), or
-    None when the file is not plain ASCII ending in a newline with LF or CRLF line ends
-    only: such a file is decoded the ordinary way, which reports what is unusual about it."""
+def elided_text(data: Buffer, path: str, elide_lists_from: int | None = None) -> DecodedText | None:
+    """The elided text of ``data`` (its whole text where no list of ``elide_lists_from``
+    bytes, else ``tuning.ELIDE_LISTS_FROM``, is worth leaving out), or None when the file is
+    not plain ASCII ending in a newline with LF or CRLF line ends only: such a file is
+    decoded the ordinary way, which reports what is unusual about it."""
+    elide_lists_from = elide_lists_from or tuning.ELIDE_LISTS_FROM
     size = len(data)
     if size == 0 or data[size - 1:size] != b"\n" or data[:3] == UTF8_BOM or data[:2] in UTF16_BOMS:
         return None
@@ -255,9 +252,6 @@ class _Pass:
                      self.first_line + lines)
 
 
-SPLIT_PASS_AT = 1 << 25  # files from 32 MiB on are read by two processes, half each
-
-
 def _passes(data: Buffer, size: int) -> list[_Pass] | None:
     """The reading pass over the whole file (None: a byte that is not plain text). A big
     file's second half is read by a forked child (:mod:`rtglint.support.forking`) meanwhile, its
@@ -265,7 +259,7 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
     on here; if the child fails, this process reads that half as well."""
     from rtglint.support import forking
 
-    half = data.find(b"\n", size // 2) + 1 if size >= SPLIT_PASS_AT else 0
+    half = data.find(b"\n", size // 2) + 1 if size >= tuning.SPLIT_PASS_AT else 0
     if not 0 < half < size:
         whole = _pass(data, 0, size, 1)
         return None if whole is None else [whole]
@@ -281,10 +275,10 @@ def _passes(data: Buffer, size: int) -> list[_Pass] | None:
 
 def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
     """The reading pass over ``data[start:stop]`` (line ``line`` starts at ``start``; the
-    range ends with a newline), :data:`PASS_CHUNK` bytes at a time."""
+    range ends with a newline), ``tuning.PASS_CHUNK`` bytes at a time."""
     import numpy as np
 
-    from rtglint.reading.elided import CHECKPOINT
+    checkpoint, chunk = tuning.CHECKPOINT, tuning.PASS_CHUNK
 
     tags: list[np.ndarray] = [np.zeros((0, 2), dtype=np.int64)]
     checkpoints: list[np.ndarray] = []
@@ -292,7 +286,7 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
     first_line = line
     position = start
     while position < stop:
-        end = data.find(b"\n", min(position + PASS_CHUNK, stop) - 1) + 1
+        end = data.find(b"\n", min(position + chunk, stop) - 1) + 1
         raw = read_range(data, position, end)
         left = raw.translate(None, _PLAIN_BUT_CR_AND_CAPITALS)  # CRs, capitals, what is not plain
         if left and left.translate(None, _CR_AND_CAPITALS):
@@ -306,7 +300,7 @@ def _pass(data: Buffer, start: int, stop: int, line: int) -> _Pass | None:
             crlf += int(np.count_nonzero(array[starts - 1] == 13))
         starts[1:] = starts[:-1] + 1  # the chunk ends with a newline: one start per newline
         starts[0] = 0
-        checkpoints.append(starts[(1 - line) % CHECKPOINT :: CHECKPOINT] + position)
+        checkpoints.append(starts[(1 - line) % checkpoint :: checkpoint] + position)
         if len(left) > crs:  # only lines that hold a capital can start with one
             letters = np.flatnonzero(array > 64)
             capitals = letters[array[letters] <= 90]  # A-Z

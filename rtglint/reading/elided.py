@@ -24,6 +24,7 @@ from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING
 
 from rtglint.reading.file_bytes import Buffer, drop_pages, drop_pages_around
+from rtglint.support import tuning
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
@@ -32,7 +33,6 @@ if TYPE_CHECKING:
 # A stand-in line is this byte (which no text that reaches the parser holds otherwise: the
 # reader reports it as a control byte) and the number of the other lines it stands for.
 _MARK = "\x00"
-CHECKPOINT = 64  # the reading pass keeps the start of every 64th line of an elided file
 _LIST_TAGS = frozenset((b"VERTEX", b"NORMAL", b"TEXCOORD", b"COLOR", b"POLYGON"))
 _FIRST_NOT_BLANK = re.compile(rb"[^ \t\r\n]")
 _OBJECT_START = re.compile(rb"^[ \t]*OBJECT_START\b", re.MULTILINE)
@@ -86,8 +86,8 @@ class ElidedLists:
                  checkpoints: Sequence[tuple[int, np.ndarray]]) -> None:
         self.data = data
         self.lists = tuple(lists)
-        # the start of every CHECKPOINT-th line, in runs: (the number of a run's first line,
-        # the offsets of that line and of every CHECKPOINT-th line after it)
+        # the start of every tuning.CHECKPOINT-th line, in runs: (the number of a run's first
+        # line, the offsets of that line and of every CHECKPOINT-th line after it)
         self._checkpoints = tuple(checkpoints)
         self._claimed: set[int] = set()
         self._starts = [elided.text_start for elided in self.lists]
@@ -187,7 +187,7 @@ class ElidedLists:
     # -- the file's lines -------------------------------------------------------------------
     def file_line_at(self, offset: int) -> int | None:
         """The number of the line that starts at byte ``offset`` of the file (a checkpoint
-        and at most ``CHECKPOINT - 1`` lines after it), or None where no checkpoint says."""
+        and at most ``tuning.CHECKPOINT - 1`` lines after it), or None where no checkpoint says."""
         if not self._checkpoints:
             return None
         import numpy as np
@@ -196,7 +196,7 @@ class ElidedLists:
             if offsets.size and int(offsets[0]) <= offset:
                 index = int(np.searchsorted(offsets, offset, side="right")) - 1
                 start = int(offsets[index])
-                line = first + index * CHECKPOINT + self.data[start:offset].count(b"\n")
+                line = first + index * tuning.CHECKPOINT + self.data[start:offset].count(b"\n")
                 drop_pages_around(self.data, start, offset)
                 return line
         return None
@@ -208,12 +208,13 @@ class ElidedLists:
         if run < 0:
             return ""
         first, offsets = self._checkpoints[run]
-        index = (line - first) // CHECKPOINT
+        checkpoint = tuning.CHECKPOINT
+        index = (line - first) // checkpoint
         if not 0 <= index < len(offsets):
             return ""
         data = self.data
         start = int(offsets[index])
-        for _ in range((line - first) % CHECKPOINT):
+        for _ in range((line - first) % checkpoint):
             start = data.find(b"\n", start) + 1
             if start <= 0 or start >= len(data):
                 return ""

@@ -15,19 +15,20 @@ from collections.abc import Callable
 from functools import cache
 from typing import BinaryIO
 
+from rtglint.support import tuning
+
 Buffer = bytes | mmap.mmap
 
-MAP_AT = 1 << 24  # files from 16 MiB on are memory-mapped (a smaller one is read)
 _PAGE = mmap.PAGESIZE
 _AROUND = 1 << 21  # the kernel maps up to a 2 MiB folio of the page cache at one touch
 
 
 def load(handle: BinaryIO, size: int) -> Buffer:
-    """The bytes of an open file: a read-only memory map from :data:`MAP_AT` bytes on (its
+    """The bytes of an open file: a read-only memory map from ``tuning.MAP_AT`` bytes on (its
     pages are the page cache's, and the decoders drop them once read), else ``bytes``. A
     smaller file is read into ``bytes``, which a file cut short while it is read cannot turn
     into a fault (a memory map past the new end of a file raises SIGBUS)."""
-    if size >= MAP_AT:
+    if size >= tuning.MAP_AT:
         try:
             return mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_READ)
         except (OSError, ValueError):

@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 from typing import TYPE_CHECKING
 
+from rtglint.support import tuning
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
@@ -23,7 +24,6 @@ if TYPE_CHECKING:
     from rtglint.reading.file_bytes import Buffer
 
 _TOKEN = re.compile(r"[^ \t\r\n]+")
-_NEAR = 256  # lines up to here are found by scanning, without building the line index
 
 
 @record
@@ -100,7 +100,7 @@ class SourceText:
         """The text of 1-based ``line`` without its line end ('' outside the file)."""
         if self.elided is not None:
             return self.elided.line_text(line)
-        if self._starts is None and 1 <= line <= _NEAR:
+        if self._starts is None and 1 <= line <= tuning.NEAR_LINES:
             start = self._near_line_start(line)  # no index for a line near the top
             if start < 0:
                 return ""

@@ -1,12 +1,97 @@
-"""The tuning thresholds: every size at which rtglint reads, decodes or checks another way,
-each with the measurement behind it. Nothing here changes a report, only how fast it comes.
+"""The tuning thresholds: every size at which rtglint reads, decodes, checks or runs another
+way, each with the measurement behind it. Nothing here changes a report, only how fast it
+comes and how much memory it takes (limits that change a report, such as the largest file
+read or the header's read limit, sit with what they limit).
+
+The modules read them at the time of use (``tuning.NAME``), so a test lowers one with
+``monkeypatch.setattr(tuning, "NAME", ...)`` and small inputs take the big-file paths; the
+engine's and the model's modules import theirs by name. Instruction counts are callgrind's
+(one process, compiled modules), times medians of alternating runs; "MiB" and "KiB" are
+powers of two, "MB" powers of ten.
 """
 
 from __future__ import annotations
 
+# --- reading a file (rtglint.reading) -----------------------------------------------------------
+# Files from 16 MiB on are memory-mapped, smaller ones read into bytes: a 14 MB Maya file
+# lints in the same time either way (266 against 267 ms, 9 alternating cold runs), and a
+# file cut short while it is read cannot raise SIGBUS below 16 MiB.
+MAP_AT = 1 << 24
+# Files from 1 MiB on are decoded elided (rtglint.reading.elided) where they allow it: the
+# parser reads a few kilobytes instead of the whole text.
+ELIDE_FILES_FROM = 1 << 20
+# A list's rows from 256 KiB on are left out of an elided text.
+ELIDE_LISTS_FROM = 1 << 18
+# The reading pass of an elided file looks at 1 MiB at a time, so that a file of millions of
+# tag lines never holds them all; its temporaries stay a few MiB.
+PASS_CHUNK = 1 << 20
+# Files from 32 MiB on are read by two processes, half each.
+SPLIT_PASS_AT = 1 << 25
+# The reading pass keeps the start of every 64th line of an elided file, from which any line
+# is found again by scanning at most 63 lines: 8 bytes per 64 lines (128 KiB for a file of a
+# million lines).
+CHECKPOINT = 64
+# From 64 KiB on, the CRs, CRLFs and LFs of a file decoded whole are counted with numpy:
+# three bytes.count passes took 1.8 ms/MiB on a CRLF file.
+COUNT_WITH_NUMPY_AT = 1 << 16
+# A line among the first 256 of a text is found by scanning from the top, without the
+# line index (a numpy array of every line start, which a clean file never needs).
+NEAR_LINES = 256
+
+# --- decoding rows (rtglint.parse.rows; routes.py says where each is used) -----------------------
+# Lists below 16 KiB are gathered with the document's others of their kind and decoded
+# together: decoded alone, such a list costs about as much in set-up as in its rows
+# (10^4 objects of 10 polygons: 1.95 -> 1.41 s; 100 objects of 120: 89 -> 54 ms; lists of
+# 25 KB and more, gathered, were no faster).
+GATHER_BELOW = 1 << 14
+# The gathered lists of one kind are joined in blocks of at most 1 MiB, as big lists are
+# decoded in chunks of that size: the temporaries of a joined block stay bounded (10^4
+# objects of 100 polygons, 26 MB: peak RSS 255 -> 191 MB, in the same time).
+JOINED = 1 << 20
+# Gathered lists the bulk decoders decline together are decoded each alone from 8 lists
+# down, not halved further.
+DECLINED_ALONE = 8
+# A piece of rows below 1 KiB is decoded row by row, which is faster there than numpy's
+# set-up (so its values stay float64, as the row-by-row path keeps them).
+SMALL = 1 << 10
+# Lists are decoded 1 MiB at a time: bounded temporaries, and the unit of work two processes
+# share out.
+CHUNK = 1 << 20
+# Lists from 16 MiB on are decoded by two processes, chunk by chunk.
+SPLIT_AT = 1 << 24
+# The lists neither gathered nor split are shared with a second process list by list where
+# they add up to 4 MiB or more (a 14 MB Maya file 0.42 -> 0.36 s; a 5 MB one unchanged).
+SHARE_AT = 1 << 22
+# Shared memory reserved for a child's arrays, per byte of rows: a row's arrays take up to
+# about five times its text (``0 0 0`` as three float64 and a line number); what does not
+# fit goes through the pipe (the 1M-polygon Maya file ~0.1 s faster, peak RSS 265 -> 292 MB).
+ARENA_PER_BYTE = 6
+# Rows of an index counter and values (SHOW_INDEX_COUNTERS on) are checked by a walk along
+# each row's first token, up to 12 bytes of indentation and counter (a longer one is left to
+# the token scan): 19.4 -> 12.8 ms per MiB of counted VERTEX rows.
+COUNTER_SCAN = 12
+# AnimRTG stream lines are converted to columns 4096 lines at a time: a bounded list of
+# tokens, never a Python object per number for the whole stream.
+STREAM_LINES_AT_ONCE = 1 << 12
+
+# --- checking rows (rtglint.model.joined) ---------------------------------------------------------
+# An object with at least 256 rows of a kind is a joined table of its own (no copy): the
+# joined copies are only of small objects (the 1M-polygon Maya file in 100 objects back to a
+# peak RSS of 143 MB).
+ALONE_ROWS = 256
+# Small objects' rows are joined up to 65536 rows a table.
+JOINED_ROWS = 1 << 16
+
+# --- running many files (rtglint.engine) ----------------------------------------------------------
 # What linting a file costs, in bytes of a typical file: its size plus FILE_WEIGHT (reading,
 # sniffing, setting up the parse and the rules: about 2 ms, what 32 KiB take). The workers
 # are started only when they would save at least POOL_MIN_SAVING of that (about 0.4 s):
 # starting them (the forkserver, its imports) costs about 0.3 s.
 FILE_WEIGHT = 32 << 10
 POOL_MIN_SAVING = 8 << 20
+# The worker pool's batches: each about 1/(workers x 4) of the work still to send (largest
+# files first, so the last batches are small and the workers finish together), at least
+# 1 MiB of weighed work, at most 64 files.
+BATCH_SHARE = 4
+MIN_BATCH_WORK = 1 << 20
+MAX_BATCH_FILES = 64

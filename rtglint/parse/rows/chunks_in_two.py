@@ -24,17 +24,13 @@ from typing import Any
 import numpy as np
 
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-from rtglint.parse.rows import pieces
 from rtglint.parse.rows.columns import consecutive_lines, line_numbers
 from rtglint.parse.rows.pieces import RowCheck, RowForm, RowPiece, Table
 from rtglint.parse.rows.vectors import TableMerge, plain_rows, plain_table
 from rtglint.reading.file_bytes import Buffer, count_byte, drop_pages, read_range, trim_heap
-from rtglint.support import forking
+from rtglint.support import forking, tuning
 
 _TYPES: dict[str, Any] = {"RowTable": RowTable, "PolygonList": PolygonList, "IndexGroup": IndexGroup}
-# shared memory reserved for the child's arrays, per byte of rows: a row's arrays take up to
-# about five times its text (``0 0 0`` as three float64 and a line number); beyond, the pipe
-ARENA_PER_BYTE = 6
 # a chunk's bulk decoding (None: the chunk needs the row-by-row path)
 Fast = Callable[[RowPiece], "Table | None"]
 
@@ -86,7 +82,7 @@ def shared_chunks(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Calla
     (None, the child's result with lines counted from the chunk's start, newlines). A chunk
     the child did not decode comes as its bytes. Close the iterator when done (``with
     contextlib.closing``): that reaps the child, or kills it if it is still running."""
-    room = ARENA_PER_BYTE * sum(end - start for start, end in chunks)
+    room = tuning.ARENA_PER_BYTE * sum(end - start for start, end in chunks)
     # (transient: each chunk's arrays are copied into the list's columns as they come)
     with closing(forking.share(len(chunks), lambda k: _decode_in_child(data, chunks[k], decode), room,
                                transient=True)) as shared:
@@ -101,7 +97,7 @@ def shared_chunks(data: Buffer, chunks: Sequence[tuple[int, int]], decode: Calla
 
 def _chunks_of(data: Buffer, piece: RowPiece) -> list[tuple[int, int]]:
     """The ``CHUNK``-sized chunks of a piece of a file's bytes, to share with a child."""
-    bounds = cut_chunks(data, piece.start, piece.stop, pieces.CHUNK)
+    bounds = cut_chunks(data, piece.start, piece.stop, tuning.CHUNK)
     # finding the bounds mapped a page (a whole folio of the page cache) at each: the child's
     # chunks would stay mapped here, in the resident size, as this process never reads them
     drop_pages(data, piece.start, piece.stop)

@@ -3,7 +3,7 @@
 A list of a few hundred rows costs more in numpy's set-up (about 0.1 ms a list) than in
 its rows, and the row-by-row path costs a Python loop per row; a file of 10^5 one-polygon
 objects has 2·10^5 such lists. So every list of one rows token below
-:data:`GATHER_BELOW` bytes is gathered (:class:`GatheredLists`), and the lists of one kind
+``tuning.GATHER_BELOW`` bytes is gathered (:class:`GatheredLists`), and the lists of one kind
 (same tag, same :class:`~rtglint.parse.rows.pieces.RowForm`) are decoded by the kind's bulk
 decoders in one call over their rows joined end to end (each list's text ends at a line
 end, so no row runs into the next), then cut back into one table per list (when a rule
@@ -25,18 +25,9 @@ import numpy as np
 
 from rtglint.model.document import RowCut
 from rtglint.model.rows import RowTable
-from rtglint.parse.rows.pieces import CHUNK, RowForm, RowPiece, Table, Waiting
+from rtglint.parse.rows.pieces import RowForm, RowPiece, Table, Waiting
 from rtglint.reading.source import SourceText
-
-_FEW = 8  # lists the bulk decoder declined together are decoded each alone below this many
-# Lists below 16 KiB are gathered: decoded alone, such a list costs about as much in set-up
-# as in its rows (10^4 objects of 10 polygons: 1.95 -> 1.41 s; 100 objects of 120: 89 -> 54
-# ms; lists of 25 KB and more, gathered, were no faster).
-GATHER_BELOW = 1 << 14
-# The lists of one kind are joined in blocks of at most 1 MiB, as big lists are decoded in
-# chunks of that size: the temporaries of a joined block stay bounded (10^4 objects of
-# 100 polygons, 26 MB: peak RSS 255 -> 191 MB, in the same time)
-JOINED = CHUNK
+from rtglint.support import tuning
 
 # (tag, joined rows, form) -> the kind's bulk decoding of them, None where they decline
 DecodeJoined = Callable[[str, RowPiece, RowForm], "Table | None"]
@@ -49,19 +40,19 @@ def gatherable(pieces: Sequence[RowPiece], source: SourceText) -> bool:
     if len(pieces) != 1:
         return False
     piece = pieces[0]
-    return (not piece.bad and piece.stop - piece.start < GATHER_BELOW
+    return (not piece.bad and piece.stop - piece.start < tuning.GATHER_BELOW
             and (source.elided is None or not source.elided.stands_in(piece.text, piece.start, piece.stop)))
 
 
 def _groups(lists: list[Waiting]) -> list[list[Waiting]]:
-    """The lists in runs of at most :data:`JOINED` characters each (one list at least): a
-    joined block's temporaries stay a few times that size, however many lists a file has."""
+    """The lists in runs of at most ``tuning.JOINED`` characters each (one list at least):
+    a joined block's temporaries stay a few times that size, however many lists a file has."""
     groups: list[list[Waiting]] = []
-    size = JOINED
+    joined = size = tuning.JOINED
     for waiting in lists:
         piece = waiting.pieces[0]
         length = piece.stop - piece.start
-        if size + length > JOINED:
+        if size + length > joined:
             groups.append([])
             size = 0
         groups[-1].append(waiting)
@@ -99,7 +90,7 @@ class GatheredLists:
         if isinstance(whole, RowTable) and whole.values.dtype != form.dtype:
             whole = None  # a value float32 cannot hold: that list alone keeps float64
         if whole is None or len(whole) == 0:
-            if len(lists) <= _FEW:
+            if len(lists) <= tuning.DECLINED_ALONE:
                 for waiting in lists:
                     waiting.table = decode_alone(waiting)
                 return

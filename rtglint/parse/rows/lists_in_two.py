@@ -1,7 +1,7 @@
 """The mid-size lists of a document, decoded by two processes, list by list.
 
 A file of many objects has many lists, each too small to be split on its own (a list of
-``SPLIT_AT`` bytes or more is, chunk by chunk: :mod:`rtglint.parse.rows.chunks_in_two`),
+``tuning.SPLIT_AT`` bytes or more is, chunk by chunk: :mod:`rtglint.parse.rows.chunks_in_two`),
 yet together they are most of the file. Where they add up to enough
 (:mod:`rtglint.parse.rows.routes` decides), they are shared out list by list with a forked
 child (:func:`rtglint.support.forking.share`). The child decodes a list with the same
@@ -16,10 +16,10 @@ from collections.abc import Callable, Sequence
 from contextlib import closing
 from dataclasses import replace
 
-from rtglint.parse.rows.chunks_in_two import ARENA_PER_BYTE, pack, unpack
+from rtglint.parse.rows.chunks_in_two import pack, unpack
 from rtglint.parse.rows.pieces import RowCheck, Table, Waiting
 from rtglint.reading.findings import Issue
-from rtglint.support import forking
+from rtglint.support import forking, tuning
 
 # a list's table, decoded where its problems go to ``check`` (None: the list's own check)
 Decode = Callable[[Waiting, "RowCheck | None"], Table]
@@ -34,7 +34,7 @@ def _in_child(waiting: Waiting, decode: Decode) -> tuple[object, list[Issue]]:
 
 def decode_lists(lists: Sequence[Waiting], decode: Decode) -> None:
     """Fill the tables of ``lists``, shared out with a forked child."""
-    room = ARENA_PER_BYTE * sum(waiting.size for waiting in lists)
+    room = tuning.ARENA_PER_BYTE * sum(waiting.size for waiting in lists)
     with closing(forking.share(len(lists), lambda k: _in_child(lists[k], decode), room)) as shared:
         for k, value in shared:
             waiting = lists[k]

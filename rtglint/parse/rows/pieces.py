@@ -3,7 +3,7 @@ is reported.
 
 The builder hands each list over as :class:`RowPiece` objects: ranges of the parser's text
 (or, for the rows an elided text left out, of the file's bytes: :func:`from_file`), which
-are cut at line ends into chunks of about :data:`CHUNK` bytes (:func:`chunks`). A
+are cut at line ends into chunks of about ``tuning.CHUNK`` bytes (:func:`chunks`). A
 :class:`RowForm` says what the list's rows look like, a :class:`RowCheck` what each row must
 match and where a bad one is reported; a :class:`RowBlock` is one chunk under bulk decoding.
 A list not yet decoded waits as a :class:`Waiting`.
@@ -23,6 +23,7 @@ from rtglint.reading.dialect import Dialect
 from rtglint.reading.file_bytes import Buffer, count_byte, read_range
 from rtglint.reading.findings import Finding, Issue
 from rtglint.reading.source import SourceText, Span
+from rtglint.support import tuning
 from rtglint.support.records import record
 
 Table = RowTable | PolygonList
@@ -65,9 +66,6 @@ class RowPiece:
         return bytes(self.data[self.start : self.stop])
 
 
-CHUNK = 1 << 20  # decode big lists 1 MiB at a time: bounded temporaries, and a unit of work
-
-
 def from_file(pieces: Sequence[RowPiece], source: SourceText) -> list[RowPiece]:
     """The pieces, with those that stand for rows left out of an elided text
     (:mod:`rtglint.reading.elided`) turned into ranges of the file's bytes (claimed)."""
@@ -93,7 +91,7 @@ def size_in_file(pieces: Sequence[RowPiece], source: SourceText) -> int:
 def chunks(pieces: Sequence[RowPiece], size: int | None = None) -> Iterator[RowPiece]:
     """The pieces, with big ones cut at line ends into chunks of about ``size`` characters.
     A chunk of a file's bytes is copied out (and its pages dropped) as it is reached."""
-    size = size or CHUNK
+    size = size or tuning.CHUNK
     for piece in pieces:
         if piece.data is not None and piece.end >= 0:  # a range of a file's bytes
             data = piece.data

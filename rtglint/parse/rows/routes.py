@@ -1,7 +1,8 @@
 """Which decoders a row list goes through: the one table of routes.
 
 Every VERTEX, NORMAL, TEXCOORD, COLOR and POLYGON list the builder meets is handed to
-:meth:`DocumentLists.add`, which sends it on its route by its size in the file:
+:meth:`DocumentLists.add`, which sends it on its route by its size in the file (the
+thresholds are :mod:`rtglint.support.tuning`'s, with the measurement behind each):
 
 1. **gathered** — one rows token below ``GATHER_BELOW`` bytes: decoded with the document's
    other small lists of its kind, joined (:mod:`rtglint.parse.rows.gathered`);
@@ -48,12 +49,8 @@ from rtglint.parse.rows.pieces import (
     size_in_file,
 )
 from rtglint.reading.file_bytes import trim_heap
-from rtglint.support import forking
+from rtglint.support import forking, tuning
 from rtglint.support.records import record
-
-SMALL = 1 << 10  # below this many characters the row-by-row path is faster than numpy's set-up
-SPLIT_AT = 1 << 24  # lists from 16 MiB on are decoded by two processes
-SHARE_AT = 1 << 22  # lists adding up to 4 MiB or more are shared with a second process
 
 BlockDecoder = Callable[[RowBlock, RowForm], "Table | None"]
 
@@ -116,7 +113,7 @@ def decode_block(tag: str, piece: RowPiece, form: RowForm) -> Table | None:
 
 def decode_list(tag: str, pieces: Sequence[RowPiece], check: RowCheck, *, counters_on: bool) -> Table:
     """The table of a ``tag`` list decoded on its own: chunk by chunk (in two processes from
-    ``SPLIT_AT`` bytes on), each chunk by its bulk decoders or else row by row."""
+    ``tuning.SPLIT_AT`` bytes on), each chunk by its bulk decoders or else row by row."""
     kind = KINDS[tag]
     form = form_of(tag, check, counters_on)
     pieces = from_file(pieces, check.source)
@@ -150,15 +147,15 @@ def decode_list(tag: str, pieces: Sequence[RowPiece], check: RowCheck, *, counte
         return first
     del first
     table = merge.result()
-    if total >= SPLIT_AT:  # once per big list: a trim costs a pass over the heap
+    if total >= tuning.SPLIT_AT:  # once per big list: a trim costs a pass over the heap
         trim_heap()
     return table
 
 
 def _in_two(piece: RowPiece) -> bool:
     """Whether a piece's chunks are shared with a child: a range of a file's bytes of
-    ``SPLIT_AT`` bytes or more, where a child may be forked."""
-    return (piece.data is not None and piece.end >= 0 and piece.stop - piece.start >= SPLIT_AT
+    ``tuning.SPLIT_AT`` bytes or more, where a child may be forked."""
+    return (piece.data is not None and piece.end >= 0 and piece.stop - piece.start >= tuning.SPLIT_AT
             and forking.usable())
 
 
@@ -172,7 +169,7 @@ def _decoded(pieces: Sequence[RowPiece], fast: Callable[[RowPiece], Table | None
 
             yield from chunks_in_two.decoded_in_two(piece, fast)
             continue
-        small = piece.stop - piece.start < SMALL  # (not a small last chunk of a big piece: it
+        small = piece.stop - piece.start < tuning.SMALL  # (not a small last chunk of a big piece: it
         for chunk in chunks([piece]):  # would make the list's values float64, as the row-by-row path keeps them)
             yield chunk, None if chunk.bad or small else fast(chunk), chunk.stop - chunk.start
 
@@ -201,7 +198,7 @@ class DocumentLists:
         """A ``tag`` list of object ``owner``; its ``table`` is there after :meth:`decode`."""
         if gatherable(pieces, check.source):
             piece = pieces[0]
-            dtype = np.float64 if piece.stop - piece.start < SMALL else check.value_dtype  # (as alone)
+            dtype = np.float64 if piece.stop - piece.start < tuning.SMALL else check.value_dtype  # (as alone)
             key = (tag, counters_on, dtype)
             form = self._forms.get(key) or self._forms.setdefault(key, form_of(tag, check, counters_on, dtype))
             waiting = Waiting(tag, pieces, form, check, owner)
@@ -210,7 +207,7 @@ class DocumentLists:
         key = (tag, counters_on, check.value_dtype)
         form = self._forms.get(key) or self._forms.setdefault(key, form_of(tag, check, counters_on))
         waiting = Waiting(tag, pieces, form, check, owner, size_in_file(pieces, check.source))
-        if waiting.size >= SPLIT_AT:  # big enough to be split on its own: decoded now
+        if waiting.size >= tuning.SPLIT_AT:  # big enough to be split on its own: decoded now
             waiting.table = _decode_waiting(waiting)
         else:
             self.shared.append(waiting)
@@ -219,7 +216,7 @@ class DocumentLists:
     def decode(self) -> None:
         self.gathered.decode(decode_block, _decode_waiting)
         lists = self.shared
-        if len(lists) >= 2 and sum(w.size for w in lists) >= SHARE_AT and forking.usable():
+        if len(lists) >= 2 and sum(w.size for w in lists) >= tuning.SHARE_AT and forking.usable():
             from rtglint.parse.rows import lists_in_two
 
             lists_in_two.decode_lists(lists, _decode_waiting)

@@ -46,6 +46,7 @@ from rtglint.parse.rows.numbers import (
     narrowed,
 )
 from rtglint.parse.rows.pieces import RowBlock, RowCheck, RowForm, RowPiece, invalid_number
+from rtglint.support import tuning
 
 _NUMERIC_BYTES = block_tokens.byte_table(b"0123456789.+-eE \t\r\n")
 _ALL_NUMERIC = bytes(b for b in range(256) if _NUMERIC_BYTES[b])  # all that numeric rows hold
@@ -329,7 +330,6 @@ def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating]
     return plain_table(narrowed(numbers, dtype).reshape(rows, width), lines)
 
 
-_COUNTER_LENGTH = 12  # a longer first token (or indentation) is left to the token path
 
 
 def _counted_rows(raw: bytes, filled: np.ndarray, rows: int, width: int, dtype: type[np.floating],
@@ -340,7 +340,7 @@ def _counted_rows(raw: bytes, filled: np.ndarray, rows: int, width: int, dtype: 
     starts = np.zeros(filled.size, dtype=np.int64)
     starts[1:] = np.flatnonzero(data == 10)[: filled.size - 1] + 1
     at = starts[filled]
-    for _ in range(_COUNTER_LENGTH):  # past the indentation
+    for _ in range(tuning.COUNTER_SCAN):  # past the indentation
         blank = (data[at] == 32) | (data[at] == 9)
         if not blank.any():
             break
@@ -348,7 +348,7 @@ def _counted_rows(raw: bytes, filled: np.ndarray, rows: int, width: int, dtype: 
     else:
         return None
     active = np.arange(at.size)
-    for _ in range(_COUNTER_LENGTH + 1):  # along each counter, up to the blank after it
+    for _ in range(tuning.COUNTER_SCAN + 1):  # along each counter, up to the blank after it
         head = data[at[active]]
         if ((head == 46) | (head == 101) | (head == 69)).any():
             return None  # '.', 'e' or 'E': not an integer
