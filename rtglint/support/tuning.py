@@ -17,9 +17,13 @@ from __future__ import annotations
 # lints in the same time either way (266 against 267 ms, 9 alternating cold runs), and a
 # file cut short while it is read cannot raise SIGBUS below 16 MiB.
 MAP_AT = 1 << 24
-# Files from 1 MiB on are decoded elided (rtglint.reading.elided) where they allow it: the
-# parser reads a few kilobytes instead of the whole text.
-ELIDE_FILES_FROM = 1 << 20
+# Files from 3 MiB on are decoded elided (rtglint.reading.elided) where they allow it: the
+# parser reads a few kilobytes instead of the whole text, and no str of the whole file is
+# made. What it saves grows with the file (Maya files, instructions whole -> elided):
+# 1 MiB 1,026 -> 1,028 M (+0.2%), 2.1 MB 1,099 -> 1,087 M (-1.1%), 3.1 MB 1,223 -> 1,175 M
+# (-3.9%), 4.2 MB 1,459 -> 1,337 M (-8.3%), 14.4 MB 2,731 -> 2,335 M (-14.5%; peak RSS 94 ->
+# 84 MB). (Memory-mapped files, from MAP_AT on, are always elided.)
+ELIDE_FILES_FROM = 3 << 20
 # A list's rows from 256 KiB on are left out of an elided text.
 ELIDE_LISTS_FROM = 1 << 18
 # The reading pass of an elided file looks at 1 MiB at a time, so that a file of millions of
@@ -31,11 +35,11 @@ SPLIT_PASS_AT = 1 << 25
 # is found again by scanning at most 63 lines: 8 bytes per 64 lines (128 KiB for a file of a
 # million lines).
 CHECKPOINT = 64
-# From 64 KiB on, the CRs, CRLFs and LFs of a file decoded whole are counted with numpy:
-# three bytes.count passes took 1.8 ms/MiB on a CRLF file.
-COUNT_WITH_NUMPY_AT = 1 << 16
-# A line among the first 256 of a text is found by scanning from the top, without the
-# line index (a numpy array of every line start, which a clean file never needs).
+# A line among the first 256 of a text is found by scanning from the top, without the line
+# index (a numpy array of every line start): a finding on an input the parser never sees
+# (RTG004, no dialect) is reported without importing numpy, 613 -> 407 M instructions. (A
+# parsed file with findings near the top pays a scan per finding instead: broken_maya.rtg
+# 918 -> 924 M, +0.6%.)
 NEAR_LINES = 256
 
 # --- decoding rows (rtglint.parse.rows; routes.py says where each is used) -----------------------
@@ -48,14 +52,12 @@ GATHER_BELOW = 1 << 14
 # decoded in chunks of that size: the temporaries of a joined block stay bounded (10^4
 # objects of 100 polygons, 26 MB: peak RSS 255 -> 191 MB, in the same time).
 JOINED = 1 << 20
-# Gathered lists the bulk decoders decline together are decoded each alone from 8 lists
-# down, not halved further.
-DECLINED_ALONE = 8
 # A piece of rows below 1 KiB is decoded row by row, which is faster there than numpy's
 # set-up (so its values stay float64, as the row-by-row path keeps them).
 SMALL = 1 << 10
-# Lists are decoded 1 MiB at a time: bounded temporaries, and the unit of work two processes
-# share out.
+# Lists are decoded 1 MiB at a time, the unit of work two processes share out too: the
+# temporaries stay bounded (a 30.6 MiB Maya file, one process: 256 KiB chunks 4,116 M
+# instructions and a peak RSS of 84 MB, 1 MiB 4,057 M and 86 MB, 4 MiB 3,991 M and 118 MB).
 CHUNK = 1 << 20
 # Lists from 16 MiB on are decoded by two processes, chunk by chunk.
 SPLIT_AT = 1 << 24
@@ -79,7 +81,9 @@ STREAM_LINES_AT_ONCE = 1 << 12
 # joined copies are only of small objects (the 1M-polygon Maya file in 100 objects back to a
 # peak RSS of 143 MB).
 ALONE_ROWS = 256
-# Small objects' rows are joined up to 65536 rows a table.
+# Small objects' rows are joined up to 65536 rows a table: the size bounds the joined
+# copies, and barely the time (5,000 small objects: 4096 rows 6,498 M instructions, 65536
+# 6,497 M, 2^20 6,507 M).
 JOINED_ROWS = 1 << 16
 
 # --- running many files (rtglint.engine) ----------------------------------------------------------

@@ -90,10 +90,6 @@ class GatheredLists:
         if isinstance(whole, RowTable) and whole.values.dtype != form.dtype:
             whole = None  # a value float32 cannot hold: that list alone keeps float64
         if whole is None or len(whole) == 0:
-            if len(lists) <= tuning.DECLINED_ALONE:
-                for waiting in lists:
-                    waiting.table = decode_alone(waiting)
-                return
             half = len(lists) // 2
             self._decode(tag, form, lists[:half], decode_joined, decode_alone)
             self._decode(tag, form, lists[half:], decode_joined, decode_alone)
