@@ -133,3 +133,11 @@ def test_the_lists_of_a_kind_are_joined_in_blocks_of_at_most_joined_characters(m
     assert len(blocks) > 10  # (with the default, one block holds them all)
     assert len(whole.decoded_together["vertex"]) < 10
     assert max(len(block.objects) for block in blocks) == 100 // len(b"0 0 0\n1 0 0\n0 1 0\n")
+
+
+def test_a_list_left_out_of_an_elided_text_is_never_small_enough_to_be_gathered():
+    """A list whose rows an elided text leaves out is decoded from the file's bytes, never
+    gathered: the threshold that leaves lists out is not below the one that gathers them."""
+    from rtglint.support import tuning
+
+    assert tuning.ELIDE_LISTS_FROM >= tuning.GATHER_BELOW

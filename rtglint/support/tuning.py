@@ -6,8 +6,10 @@ read or the header's read limit, sit with what they limit).
 The modules read them at the time of use (``tuning.NAME``), so a test lowers one with
 ``monkeypatch.setattr(tuning, "NAME", ...)`` and small inputs take the big-file paths; the
 engine's and the model's modules import theirs by name. Instruction counts are callgrind's
-(one process, compiled modules), times medians of alternating runs; "MiB" and "KiB" are
-powers of two, "MB" powers of ten.
+(``rtglint check --no-cache --format json`` of files from ``bench/generate.py``, one process
+unless a child is the point, modules compiled); with a child, the count is that of the
+lint's own process (the work on its critical path). Times are medians of alternating runs;
+"MiB" and "KiB" are powers of two, "MB" powers of ten.
 """
 
 from __future__ import annotations
@@ -20,16 +22,23 @@ MAP_AT = 1 << 24
 # Files from 3 MiB on are decoded elided (rtglint.reading.elided) where they allow it: the
 # parser reads a few kilobytes instead of the whole text, and no str of the whole file is
 # made. What it saves grows with the file (Maya files, instructions whole -> elided):
-# 1 MiB 1,026 -> 1,028 M (+0.2%), 2.1 MB 1,099 -> 1,087 M (-1.1%), 3.1 MB 1,223 -> 1,175 M
-# (-3.9%), 4.2 MB 1,459 -> 1,337 M (-8.3%), 14.4 MB 2,731 -> 2,335 M (-14.5%; peak RSS 94 ->
+# 1 MiB 950 -> 964 M (+1.4%), 2.1 MB 1,099 -> 1,077 M (-2.0%), 3.1 MB 1,223 -> 1,173 M
+# (-4.1%), 4.2 MB 1,459 -> 1,337 M (-8.3%), 14.4 MB 2,731 -> 2,335 M (-14.5%; peak RSS 94 ->
 # 84 MB). (Memory-mapped files, from MAP_AT on, are always elided.)
 ELIDE_FILES_FROM = 3 << 20
-# A list's rows from 256 KiB on are left out of an elided text.
-ELIDE_LISTS_FROM = 1 << 18
+# A list's rows from 16 KiB on are left out of an elided text, and decoded from the file's
+# bytes (no str of them, no scan of them by the parser). Not below GATHER_BELOW: a list left
+# out is never gathered. Maya files of 100 objects, 28 MiB: lists from 256 KiB left out
+# 5,316 M instructions, from 128 KiB 4,824 M, 64 KiB 4,685 M, 32 KiB 4,536 M, 16 KiB 4,404 M
+# (-17%); 16 MB: 3,584 -> 3,165 M (-12%); files of small lists alone (600 objects in 13 MB,
+# 5,000 in 5.8 MB) and of big ones (an rtg18 object of 9.3 MB) unchanged (+0.04%, +0.01%,
+# +0.1%).
+ELIDE_LISTS_FROM = 1 << 14
 # The reading pass of an elided file looks at 1 MiB at a time, so that a file of millions of
 # tag lines never holds them all; its temporaries stay a few MiB.
 PASS_CHUNK = 1 << 20
-# Files from 32 MiB on are read by two processes, half each.
+# Files from 32 MiB on are read by two processes, half each: on a 78.6 MB Maya file the
+# lint's own process runs 5,526 M instructions reading it alone, 5,025 M with the child.
 SPLIT_PASS_AT = 1 << 25
 # The reading pass keeps the start of every 64th line of an elided file, from which any line
 # is found again by scanning at most 63 lines: 8 bytes per 64 lines (128 KiB for a file of a
@@ -59,10 +68,14 @@ SMALL = 1 << 10
 # temporaries stay bounded (a 30.6 MiB Maya file, one process: 256 KiB chunks 4,116 M
 # instructions and a peak RSS of 84 MB, 1 MiB 4,057 M and 86 MB, 4 MiB 3,991 M and 118 MB).
 CHUNK = 1 << 20
-# Lists from 16 MiB on are decoded by two processes, chunk by chunk.
+# Lists from 16 MiB on are decoded by two processes, chunk by chunk. A 28 MB file of one
+# 27 MB POLYGON list: one process 5,877 M instructions, the lint's process 4,026 M with the
+# child (-31%). Where the lists are of comparable size (the 78.6 MB Maya file), sharing them
+# list by list (SHARE_AT) already keeps the child busy: 5,057 M, chunks 5,025 M (-0.6%).
 SPLIT_AT = 1 << 24
 # The lists neither gathered nor split are shared with a second process list by list where
-# they add up to 4 MiB or more (a 14 MB Maya file 0.42 -> 0.36 s; a 5 MB one unchanged).
+# they add up to 4 MiB or more (a 14 MB Maya file 0.42 -> 0.36 s; a 5 MB one unchanged; a
+# 28 MiB Maya file of 100 objects: the lint's process 5,314 -> 4,207 M instructions, -21%).
 SHARE_AT = 1 << 22
 # Shared memory reserved for a child's arrays, per byte of rows: a row's arrays take up to
 # about five times its text (``0 0 0`` as three float64 and a line number); what does not
