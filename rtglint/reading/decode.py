@@ -3,10 +3,11 @@
 RTG is line-oriented ASCII. The text is decoded as latin-1 so that every byte stays one
 character (columns stay byte columns, and nothing is lost); what is not ASCII is reported.
 
-A file of a megabyte or more, when it is plain ASCII with one kind of line end, is decoded
-*elided* (:func:`elided_text`): one pass over its bytes, 1 MiB at a time, checks them and
-finds its row lists, and the text the parser gets leaves out the inside of every big list
-(:mod:`rtglint.reading.elided`). A big file is read through a memory map
+A big file (``tuning.ELIDE_FILES_FROM``, 3 MiB, or more), when it is plain ASCII with one
+kind of line end, is decoded *elided* (:func:`elided_text`): one pass over its bytes, 1 MiB
+at a time, checks them and finds its row lists, and the text the parser gets leaves out the
+rows of every list that is not small (:mod:`rtglint.reading.elided`). A very big file is
+read through a memory map
 (:func:`rtglint.reading.file_bytes.load`): then neither a ``bytes`` copy of the file nor a
 ``str`` of it is made (unless no list is big enough to leave out: then the ``str`` is the
 text), and the pages the pass has read are dropped again.
