@@ -25,6 +25,7 @@ from asset_inputs import CLEAN_EXAMPLES, EXAMPLES, ROOT, bench_files, clean_fixt
 
 import rtglint
 from rtglint.asset.compare import differences
+from rtglint.asset.layout import LineLayout
 from rtglint.writing import rows
 from rtglint.writing.numbers import fixed_text
 
@@ -46,18 +47,25 @@ def test_every_real_export_writes_back_byte_for_byte() -> None:
     results = {}
     for path in corpus_files():
         original = path.read_bytes()
-        written = _written(rtglint.load(path))
+        asset = rtglint.load(path)
+        written = _written(asset)
         results[path.name] = written == original
-        if path.name == HAND_EDITED:
-            # the hand edit: a TAB-indented TEXTURE_FILENAME and no blank line after the
-            # material; the writer writes Maya's layout (four spaces, the blank line)
-            before = original.split(b"\r\n")
-            after = written.split(b"\r\n")
-            assert before[27] == b"\tTEXTURE_FILENAME player.bmp"
-            assert after[27:29] == [b"    TEXTURE_FILENAME player.bmp", b""]
-            assert before[:27] == after[:27] and before[28:] == after[29:]
         assert differences(rtglint.load(path), rtglint.loads(written)) == []
-    assert results == {p.name: p.name != HAND_EDITED for p in corpus_files()}, results
+        if path.name == HAND_EDITED:
+            # the hand edit (rtg-in-the-wild.md Q14): a TAB-indented TEXTURE_FILENAME and no
+            # blank line after the material, kept as the asset's layout trivia; without
+            # them, the writer writes Maya's layout (four spaces, the blank line)
+            assert asset.materials[0].layout == {"TEXTURE_FILENAME": LineLayout(indent="\t")}
+            assert asset.layout == {"END_MATERIAL_LIST": LineLayout(leading=())}
+            before = original.split(b"\r\n")
+            canonical = _written(asset, layout=False).split(b"\r\n")
+            assert before[27] == b"\tTEXTURE_FILENAME player.bmp"
+            assert canonical[27:29] == [b"    TEXTURE_FILENAME player.bmp", b""]
+            assert before[:27] == canonical[:27] and before[28:] == canonical[29:]
+        else:
+            assert asset.layout is None and all(
+                section.layout is None for section in asset.sections()), path.name
+    assert results == {p.name: True for p in corpus_files()}, results
 
 
 def test_the_bench_files_of_every_dialect_write_back_byte_for_byte(tmp_path: Path) -> None:

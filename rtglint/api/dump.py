@@ -11,16 +11,19 @@ from rtglint.asset.errors import LoadError
 from rtglint.asset.model import Asset
 
 
-def dump(asset: Asset, *, arrays: bool = True, spans: bool = False) -> dict[str, Any]:
+def dump(asset: Asset, *, arrays: bool = True, spans: bool = False, layout: bool = False) -> dict[str, Any]:
     """The asset as a JSON-ready dict: everything it holds (``arrays=False`` leaves the
     bulk arrays out, keeping their counts; ``spans=True`` adds where each element is in
-    the file), described by ``schemas/document.schema.json``."""
-    return documents.dump(asset, arrays=arrays, spans=spans)
+    the file; ``layout=True`` the white space its lines were read with where it is not
+    the profile's, so that :func:`load_dump` gives an asset that writes the file back
+    byte for byte), described by ``schemas/document.schema.json``."""
+    return documents.dump(asset, arrays=arrays, spans=spans, layout=layout)
 
 
-def dumps(asset: Asset, *, arrays: bool = True, spans: bool = False, indent: int | None = None) -> str:
+def dumps(asset: Asset, *, arrays: bool = True, spans: bool = False, layout: bool = False,
+          indent: int | None = None) -> str:
     """:func:`dump` as JSON text (compact unless ``indent`` is given), ending with a newline."""
-    return documents.dumps(asset, arrays=arrays, spans=spans, indent=indent)
+    return documents.dumps(asset, arrays=arrays, spans=spans, layout=layout, indent=indent)
 
 
 def load_dump(source: dict[str, Any] | str | bytes | os.PathLike[str]) -> Asset:

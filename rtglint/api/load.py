@@ -81,4 +81,8 @@ def _asset(result: FileResult, document: object, name: str, path: str | None, st
     from rtglint.model.document import Document
 
     assert isinstance(document, Document)
-    return asset_of(document, path, diagnostics)
+    asset = asset_of(document, path, diagnostics)
+    from rtglint.writing.trivia import read_layout
+
+    read_layout(asset, document)
+    return asset

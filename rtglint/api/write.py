@@ -1,4 +1,5 @@
-"""``rtglint.write``: an Asset as an RTG or AnimRTG file, in its dialect's canonical layout.
+"""``rtglint.write``: an Asset as an RTG or AnimRTG file, in its dialect's canonical layout
+and the layout trivia it was read with (:mod:`rtglint.asset.layout`).
 
 To a path, the file is written atomically (a temporary file beside it, renamed over it
 once complete) and an rtg18 texture table's ``.bin`` beside it the same way; to a binary
@@ -22,13 +23,16 @@ from rtglint.writing.refusals import WriteError
 
 def write(asset: Asset, target: str | os.PathLike[str] | BinaryIO | TextIO, *,
           dialect: Dialect | str | None = None, profile: Profile | str | None = None,
-          newline: str | None = None, bin: bool = True) -> list[Path]:
+          newline: str | None = None, bin: bool = True, layout: bool = True) -> list[Path]:
     """Write ``asset`` to ``target`` (a path, or a binary stream such as ``sys.stdout.buffer``)
     as ``dialect``/``profile`` (default: the asset's) with ``newline`` ``"lf"`` or
     ``"crlf"`` (default: the asset's, else the layout's: CRLF for Maya). Returns the files
-    written (none for a stream). ``bin=False`` leaves an rtg18 ``.bin`` unwritten."""
+    written (none for a stream). ``bin=False`` leaves an rtg18 ``.bin`` unwritten.
+    ``layout=False`` writes the profile's layout only, without the white space the asset
+    was read with (which is kept only in its own dialect and profile anyway)."""
     if isinstance(target, (str, os.PathLike)):
-        return write_file(asset, target, dialect=dialect, profile=profile, newline=newline, bin=bin)
+        return write_file(asset, target, dialect=dialect, profile=profile, newline=newline, bin=bin,
+                          layout=layout)
     stream = target
     if isinstance(stream, io.TextIOBase):
         buffer = getattr(stream, "buffer", None)
@@ -36,7 +40,8 @@ def write(asset: Asset, target: str | os.PathLike[str] | BinaryIO | TextIO, *,
             raise TypeError("write to a path or a binary stream (a text stream has no bytes to take)")
         stream.flush()
         stream = buffer
-    write_asset(asset, stream, dialect=dialect, profile=profile, newline=newline)  # type: ignore[arg-type]
+    write_asset(asset, stream, dialect=dialect, profile=profile, newline=newline,  # type: ignore[arg-type]
+                layout=layout)
     return []
 
 

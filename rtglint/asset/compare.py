@@ -1,8 +1,8 @@
 """Whether two assets hold the same content, and where they differ.
 
 Arrays are compared exactly (the same shape and the same numbers, NaN equal to NaN);
-``span``, ``path`` and ``diagnostics`` are where an asset came from, not what it holds,
-and are not compared. ``differences(a, b)`` lists each difference by its place
+``span``, ``path``, ``diagnostics`` and ``layout`` (the white space it was read with) are
+where and how an asset came from, not what it holds, and are not compared. ``differences(a, b)`` lists each difference by its place
 (``objects[0].vertices``), so a failing round-trip test says what changed.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 
 from rtglint.asset.model import Asset
 
-_NOT_CONTENT = frozenset({"span", "path", "diagnostics", "pixels"})
+_NOT_CONTENT = frozenset({"span", "path", "diagnostics", "pixels", "layout"})
 
 
 def differences(a: Asset, b: Asset) -> list[str]:

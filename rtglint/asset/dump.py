@@ -7,7 +7,10 @@ groups in CSR form (``offsets``, ``indices``). JSON has no NaN or infinity: NaN 
 did not parse, a channel a stream line does not write) is ``null``, infinities the strings
 ``"inf"`` and ``"-inf"``. Without ``arrays`` the bulk data is left out (counts stay), for a
 look at a big file's structure; such a dump cannot be read back. With ``spans`` each
-element says where it is in the file (1-based lines and columns, end exclusive). Derived
+element says where it is in the file (1-based lines and columns, end exclusive); with
+``layout`` each element (and the asset) holds its layout trivia
+(:mod:`rtglint.asset.layout`: the white space of its lines where it is not the profile's),
+so that a dump read back writes the file back byte for byte. Derived
 values (a node's ``level``, ``local`` and ``world`` matrices, an object's ``node``, counts)
 help readers of the JSON and are ignored when a dump is read back.
 
@@ -26,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from rtglint.asset.errors import LoadError
+from rtglint.asset.layout import Laid, Layout, LineLayout
 from rtglint.asset.model import (
     CRLF,
     LF,
@@ -56,9 +60,9 @@ _COLOURS = ("ambient", "diffuse", "specular", "emission")
 
 
 # --- writing --------------------------------------------------------------------------------
-def dump(asset: Asset, *, arrays: bool = True, spans: bool = False) -> dict[str, Any]:
+def dump(asset: Asset, *, arrays: bool = True, spans: bool = False, layout: bool = False) -> dict[str, Any]:
     """The asset as a JSON-ready dict (``schemas/document.schema.json``)."""
-    return _Dumper(arrays, spans).asset(asset)
+    return _Dumper(arrays, spans, layout).asset(asset)
 
 
 def _number(value: float) -> float | str | None:
@@ -91,14 +95,31 @@ def _span(span: Span | None) -> dict[str, int] | None:
     return {"line": span.line, "column": span.column, "endLine": span.end_line, "endColumn": span.end_column}
 
 
+def _layout(layout: Layout | None) -> dict[str, dict[str, Any]] | None:
+    if layout is None:
+        return None
+    out: dict[str, dict[str, Any]] = {}
+    for key, kept in layout.items():
+        line: dict[str, Any] = {}
+        for name in ("leading", "indent", "gaps", "trailing"):
+            value = getattr(kept, name)
+            if value is not None:
+                line[name] = list(value) if isinstance(value, tuple) else value
+        out[key] = line
+    return out
+
+
 class _Dumper:
-    def __init__(self, arrays: bool, spans: bool) -> None:
+    def __init__(self, arrays: bool, spans: bool, layout: bool = False) -> None:
         self.arrays = arrays
         self.spans = spans
+        self.layout = layout
 
-    def with_span(self, out: dict[str, Any], span: Span | None) -> dict[str, Any]:
+    def with_span(self, out: dict[str, Any], span: Span | None, section: Laid | None = None) -> dict[str, Any]:
         if self.spans:
             out["span"] = _span(span)
+        if self.layout and section is not None:
+            out["layout"] = _layout(section.layout)
         return out
 
     def asset(self, asset: Asset) -> dict[str, Any]:
@@ -121,6 +142,8 @@ class _Dumper:
             "stream": self.stream(asset.stream) if asset.stream is not None else None,
             "diagnostics": [self.diagnostic(d) for d in asset.diagnostics],
         }
+        if self.layout:
+            out["layout"] = _layout(asset.layout)
         return out
 
     def material(self, material: Material) -> dict[str, Any]:
@@ -131,7 +154,7 @@ class _Dumper:
         out["transparency"] = _number(material.transparency) if material.transparency is not None else None
         out["textureName"] = material.texture_name
         out["textureFiles"] = [{"path": f.path, "channel": f.channel} for f in material.texture_files]
-        return self.with_span(out, material.span)
+        return self.with_span(out, material.span, material)
 
     def transforms(self, item: HierarchyNode | FrameRecord, out: dict[str, Any]) -> dict[str, Any]:
         for attribute, key in (*_VECTORS, *_MATRICES):
@@ -149,8 +172,8 @@ class _Dumper:
                                          "level": levels[k]})
             out["local"] = _numbers(node.local_matrix(asset.degrees))
             out["world"] = _numbers(worlds[k])
-            nodes.append(self.with_span(out, node.span))
-        return self.with_span({"infoLevel": hierarchy.info_level, "nodes": nodes}, hierarchy.span)
+            nodes.append(self.with_span(out, node.span, node))
+        return self.with_span({"infoLevel": hierarchy.info_level, "nodes": nodes}, hierarchy.span, hierarchy)
 
     def rows(self, out: dict[str, Any], key: str, count_key: str, array: np.ndarray | None) -> None:
         out[count_key] = int(array.shape[0]) if array is not None else None
@@ -165,7 +188,7 @@ class _Dumper:
         self.rows(out, "texcoords", "texcoordCount", obj.texcoords)
         self.rows(out, "colors", "colorCount", obj.colors)
         out["polygons"] = self.polygons(obj.polygons)
-        return self.with_span(out, obj.span)
+        return self.with_span(out, obj.span, obj)
 
     def group(self, group: Indices | None) -> dict[str, Any] | None:
         if group is None:
@@ -200,10 +223,10 @@ class _Dumper:
                                    "height": entry.height, "shader": entry.shader, "byteSize": entry.byte_size}
             if self.arrays:
                 out["pixels"] = self.pixels(asset, k)
-            entries.append(self.with_span(out, entry.span))
+            entries.append(self.with_span(out, entry.span, entry))
         header = table.header.decode("latin-1") if table.header is not None else None
         return self.with_span({"bin": table.bin_name, "headerBytes": table.header_bytes, "header": header,
-                               "entries": entries}, table.span)
+                               "entries": entries}, table.span, table)
 
     @staticmethod
     def pixels(asset: Asset, index: int) -> str | None:
@@ -220,9 +243,9 @@ class _Dumper:
     def animation(self, animation: Animation) -> dict[str, Any]:
         frames = []
         for frame in animation.frames:
-            records = [self.with_span(self.transforms(r, {"name": r.name}), r.span) for r in frame.records]
-            frames.append(self.with_span({"number": _number(frame.number), "records": records}, frame.span))
-        return self.with_span({"frames": frames}, animation.span)
+            records = [self.with_span(self.transforms(r, {"name": r.name}), r.span, r) for r in frame.records]
+            frames.append(self.with_span({"number": _number(frame.number), "records": records}, frame.span, frame))
+        return self.with_span({"frames": frames}, animation.span, animation)
 
     def stream(self, stream: Stream) -> dict[str, Any]:
         out: dict[str, Any] = {"lineCount": len(stream), "channelNames": list(stream.channels)}
@@ -348,7 +371,7 @@ class _Reader:
                       header=Header(header.get("title"), header.get("version"), header.get("date")),
                       flags=dict(data.get("flags", {})), texture_mode=data.get("textureMode"),
                       newline={"crlf": CRLF, "lf": LF}.get(newline) if newline else None,
-                      path=data.get("source"))
+                      path=data.get("source"), layout=_read_layout(data))
         from rtglint.reading.dialect import Dialect, Profile
 
         asset.dialect = Dialect(asset.dialect)
@@ -366,7 +389,8 @@ class _Reader:
         return asset
 
     def material(self, data: dict[str, Any], where: str) -> Material:
-        made = Material(name=data.get("name"), texture_name=data.get("textureName"), span=_read_span(data))
+        made = Material(name=data.get("name"), texture_name=data.get("textureName"), span=_read_span(data),
+                        layout=_read_layout(data))
         for key in _COLOURS:
             setattr(made, key, self.vector(data.get(key), f"{where}/{key}", 3))
         for key in ("shininess", "transparency"):
@@ -391,8 +415,9 @@ class _Reader:
             if parent is not None and not 0 <= parent < k:
                 raise self.fail(f"{where}/parent", f"{parent} is not a node before this one")
             nodes.append(HierarchyNode(node["name"], node["kind"], parent, span=_read_span(node),
+                                       layout=_read_layout(node),
                                        **self.transforms(node, where)))  # type: ignore[arg-type]
-        return Hierarchy(nodes, data.get("infoLevel"), _read_span(data))
+        return Hierarchy(nodes, data.get("infoLevel"), _read_span(data), _read_layout(data))
 
     def group(self, data: dict[str, Any] | None, where: str, polygons: int | None) -> Indices | None:
         if data is None:
@@ -434,7 +459,8 @@ class _Reader:
             name=data["name"], vertices=vertices if vertices is not None else np.zeros((0, 3)),
             normals=rows("normals", 3), texcoords=rows("texcoords", 2),
             colors=colors if colors is None or colors.shape[0] else np.zeros((0, 3)),
-            polygons=made, material=data.get("material"), space=data.get("space"), span=_read_span(data))
+            polygons=made, material=data.get("material"), space=data.get("space"), span=_read_span(data),
+            layout=_read_layout(data))
 
     def per_polygon(self, value: Any, where: str, count: int, width: int) -> np.ndarray | None:
         array = self.floats(value, where, width)
@@ -445,11 +471,12 @@ class _Reader:
     def texture_table(self, data: dict[str, Any]) -> TextureTable:
         header = data.get("header")
         table = TextureTable(bin_name=data["bin"], header=header.encode("latin-1") if header is not None else None,
-                             header_bytes=data.get("headerBytes"), span=_read_span(data))
+                             header_bytes=data.get("headerBytes"), span=_read_span(data),
+                             layout=_read_layout(data))
         for k, entry in enumerate(data.get("entries", [])):
             made = TextureEntry(width=entry["width"], height=entry["height"], shader=entry["shader"],
                                 pixel_format=entry.get("pixelFormat", "RGBA"), byte_size=entry.get("byteSize"),
-                                span=_read_span(entry))
+                                span=_read_span(entry), layout=_read_layout(entry))
             if entry.get("pixels") is not None:
                 from rtglint.asset.pixels import stored_to_image
 
@@ -469,12 +496,12 @@ class _Reader:
         for k, frame in enumerate(data.get("frames", [])):
             where = f"/animation/frames/{k}"
             number = frame.get("number")
-            records = [FrameRecord(r.get("name"), span=_read_span(r),
+            records = [FrameRecord(r.get("name"), span=_read_span(r), layout=_read_layout(r),
                                    **self.transforms(r, f"{where}/records/{j}"))  # type: ignore[arg-type]
                        for j, r in enumerate(frame.get("records", []))]
             value = float("nan") if number is None else float(number)
-            frames.append(Frame(value, records, _read_span(frame)))
-        return Animation(frames, _read_span(data))
+            frames.append(Frame(value, records, _read_span(frame), _read_layout(frame)))
+        return Animation(frames, _read_span(data), _read_layout(data))
 
     def stream(self, data: dict[str, Any]) -> Stream:
         frames = self.floats(data.get("frames", []), "/stream/frames", None, rows=False)
@@ -496,10 +523,24 @@ def _read_span(data: dict[str, Any]) -> Span | None:
     return Span(span["line"], span["column"], span["endLine"], span["endColumn"])
 
 
-def dumps(asset: Asset, *, arrays: bool = True, spans: bool = False,
+def _read_layout(data: dict[str, Any]) -> Layout | None:
+    """A section's layout as the dump holds it (checked by the schema: white space only)."""
+    layout = data.get("layout")
+    if not layout:
+        return None
+    out: Layout = {}
+    for key, line in layout.items():
+        leading, gaps = line.get("leading"), line.get("gaps")
+        out[key] = LineLayout(tuple(leading) if leading is not None else None, line.get("indent"),
+                              tuple(gaps) if gaps is not None else None, line.get("trailing"))
+    return out
+
+
+def dumps(asset: Asset, *, arrays: bool = True, spans: bool = False, layout: bool = False,
           indent: int | None = None) -> str:
     """:func:`dump` as JSON text (compact unless ``indent``), ending with a newline."""
     import json
 
-    return json.dumps(dump(asset, arrays=arrays, spans=spans), indent=indent, allow_nan=False) + "\n"
+    return json.dumps(dump(asset, arrays=arrays, spans=spans, layout=layout), indent=indent,
+                      allow_nan=False) + "\n"
 

@@ -18,17 +18,21 @@ counts (``NUMBER_OF_OBJECTS``, ``v26``, ``MATERIAL_LIST 2``, ``3 entries``), ind
 counters and ``num_verts`` are written from the content. Where the file writes something
 the content cannot say (the newline style, the hierarchy's info level, the ``.bin``
 header text), the asset keeps it. ``span`` fields say where an element was in the file it
-was loaded from (None for an element made in Python); they are not part of its value.
+was loaded from (None for an element made in Python); ``layout`` fields keep the white space
+of its lines where it is not the profile's (:mod:`rtglint.asset.layout`; None for an element
+made in Python, and for one laid out as its exporter lays it out). Neither is part of its
+value.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import field
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from rtglint.asset.layout import Laid, Layout
 from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.source import Span
 from rtglint.support.records import record
@@ -107,6 +111,7 @@ class Material:
     texture_name: str | None = None
     texture_files: list[TextureFile] = field(default_factory=list)
     span: Span | None = None
+    layout: Layout | None = None
 
     @property
     def texture_file(self) -> str | None:
@@ -195,6 +200,7 @@ class HierarchyNode(_Transforms):
     local_tm: np.ndarray | None = None
     world_tm: np.ndarray | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
 
 @record(frozen=False, eq=False)
@@ -206,6 +212,7 @@ class Hierarchy:
     nodes: list[HierarchyNode] = field(default_factory=list)
     info_level: str | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
     def levels(self) -> list[int]:
         """Each node's depth (0 for a top-level node)."""
@@ -341,6 +348,7 @@ class RtgObject:
     material: int | None = None
     space: str | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
     def triangle_corners(self) -> np.ndarray:
         """The polygons cut into triangles, as ``(k, 3)`` positions into the flat corner
@@ -377,6 +385,7 @@ class TextureEntry:
     byte_size: int | None = None
     pixels: np.ndarray | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
     @property
     def size(self) -> int:
@@ -396,6 +405,7 @@ class TextureTable:
     header: bytes | None = None
     header_bytes: int | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
     def offset(self, entry: TextureEntry | int) -> int:
         """Where an entry's pixels start in the ``.bin``: after the header and the entries
@@ -421,6 +431,7 @@ class FrameRecord(_Transforms):
     local_tm: np.ndarray | None = None
     world_tm: np.ndarray | None = None
     span: Span | None = None
+    layout: Layout | None = None
 
 
 @record(frozen=False, eq=False)
@@ -430,6 +441,7 @@ class Frame:
     number: float
     records: list[FrameRecord] = field(default_factory=list)
     span: Span | None = None
+    layout: Layout | None = None
 
     def record(self, name: str) -> FrameRecord | None:
         """The record of the node called ``name`` in this frame, or None."""
@@ -445,6 +457,7 @@ class Animation:
 
     frames: list[Frame] = field(default_factory=list)
     span: Span | None = None
+    layout: Layout | None = None
 
     def node_transforms(self, name: str) -> list[tuple[float, FrameRecord]]:
         """The frames that hold a record of node ``name``: (frame number, record)."""
@@ -499,8 +512,34 @@ class Asset:
     newline: str | None = None
     path: str | None = None
     diagnostics: tuple[Diagnostic, ...] = ()
+    layout: Layout | None = None
 
     # -- finding things -------------------------------------------------------------------
+    def sections(self) -> Iterator[Laid]:
+        """Every part of the asset that keeps a ``layout`` (:mod:`rtglint.asset.layout`), in
+        file order: the asset itself, its materials, the hierarchy and its nodes, the
+        objects, the texture table and its entries, the animation, its frames and records."""
+        yield self
+        yield from self.materials
+        if self.hierarchy is not None:
+            yield self.hierarchy
+            yield from self.hierarchy.nodes
+        yield from self.objects
+        if self.texture_table is not None:
+            yield self.texture_table
+            yield from self.texture_table.entries
+        if self.animation is not None:
+            yield self.animation
+            for frame in self.animation.frames:
+                yield frame
+                yield from frame.records
+
+    def reset_layout(self) -> None:
+        """Forget the layout trivia of every section: the asset is then written in its
+        profile's layout, as if it had been made in Python."""
+        for section in self.sections():
+            section.layout = None
+
     def object(self, name: str) -> RtgObject | None:
         """The first object called ``name``, or None."""
         for obj in self.objects:

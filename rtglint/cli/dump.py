@@ -25,6 +25,9 @@ def dump_command(
                                             "indices, pixels); their counts stay.")] = False,
     spans: Annotated[bool, typer.Option("--spans", help="Say where each element is in the file "
                                         "(lines and columns).")] = False,
+    layout: Annotated[bool, typer.Option("--layout", help="Keep the indents, gaps and blank lines the "
+                                         "file's lines have where its profile would write others, "
+                                         "so that rtglint write gives the file back byte for byte.")] = False,
     indent: Annotated[int | None, typer.Option("--indent", metavar="N", min=0,
                                                help="Indent the JSON by N spaces (default: compact).",
                                                show_default=False)] = None,
@@ -53,7 +56,7 @@ def dump_command(
     except LoadError as error:
         usage_error(f"{error} (--lenient dumps what can be read)" if error.diagnostics and not lenient
                     and _readable(error) else str(error))
-    text = dumps(asset, arrays=not no_arrays, spans=spans, indent=indent)
+    text = dumps(asset, arrays=not no_arrays, spans=spans, layout=layout, indent=indent)
     if output is None or output == "-":
         sys.stdout.write(text)
         sys.stdout.flush()

@@ -1,5 +1,7 @@
 """``rtglint write INPUT -o FILE``: a dump (``rtglint dump``'s JSON) or an RTG/AnimRTG file
-written as an RTG file in the canonical layout of a dialect and profile.
+written as an RTG file in the canonical layout of a dialect and profile, with the layout
+trivia the input was read with (an RTG file, or a dump made with ``--layout``) unless
+``--canonical``.
 
 Exit codes: 0 written; 2 usage errors, an input that is not a dump or a readable file, or
 an asset the asked dialect cannot hold: one line on stderr, never a traceback, and
@@ -43,6 +45,8 @@ def write_command(
                                                     show_default=False)] = None,
     no_bin: Annotated[bool, typer.Option("--no-bin", help="Do not write the .bin of an rtg18 texture "
                                          "table.")] = False,
+    canonical: Annotated[bool, typer.Option("--canonical", help="Write the layout's own white space, not "
+                                            "the indents and blank lines the input was read with.")] = False,
 ) -> None:
     """Write a dump or a file as an RTG file in a dialect's canonical layout (an rtg18
     texture table's .bin beside it)."""
@@ -62,11 +66,11 @@ def write_command(
             asset = loads(data) if source == "-" else load(source)
         if output == "-":
             write(asset, sys.stdout.buffer, dialect=dialect, profile=profile,
-                  newline=newline.value if newline else None)
+                  newline=newline.value if newline else None, layout=not canonical)
             sys.stdout.flush()
         else:
             write(asset, output, dialect=dialect, profile=profile,
-                  newline=newline.value if newline else None, bin=not no_bin)
+                  newline=newline.value if newline else None, bin=not no_bin, layout=not canonical)
     except (LoadError, WriteError) as error:
         usage_error(str(error))
     except OSError as error:

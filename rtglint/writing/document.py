@@ -17,6 +17,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
+from rtglint.asset.layout import END_OF_FILE, ENTRY, NODE, Laid, laid_out, path_key
 from rtglint.asset.model import (
     MAYA_FLAGS,
     POWERANIMATOR_FLAGS,
@@ -24,7 +25,6 @@ from rtglint.asset.model import (
     Asset,
     FrameRecord,
     HierarchyNode,
-    Material,
     RtgObject,
 )
 from rtglint.reading.dialect import Dialect, Profile
@@ -110,16 +110,32 @@ def info_level(nodes: list[HierarchyNode]) -> str:
     return "H"
 
 
-class _Text:
-    """Lines gathered into blocks and handed to ``write`` as bytes."""
+class Text:
+    """The lines written, gathered into blocks and handed to ``write`` as bytes. Each keyword
+    line comes with its section (``owner``) and its key there; when ``keep``, it is laid
+    out as the section's ``layout`` keeps it (:mod:`rtglint.asset.layout`), its blank lines
+    before it included. Blank lines wait for the line after them, which may keep others."""
 
-    def __init__(self, write: Callable[[bytes], object], newline: str) -> None:
+    def __init__(self, write: Callable[[bytes], object], newline: str, keep: bool = True) -> None:
         self.write = write
         self.newline = newline
+        self.keep = keep
         self.parts: list[str] = []
         self.size = 0
+        self.blanks = 0  # the profile's blank lines before the next line
 
-    def line(self, text: str = "") -> None:
+    def line(self, text: str, owner: Laid, key: str) -> None:
+        layout = owner.layout
+        if layout is not None and self.keep:
+            kept = layout.get(key)
+            if kept is not None:
+                text = laid_out(text, kept)
+                if kept.leading is not None:
+                    self.blanks = 0
+                    self.parts.extend(kept.leading)
+        if self.blanks:
+            self.parts.extend([""] * self.blanks)
+            self.blanks = 0
         self.parts.append(text)
         self.size += len(text) + 2
         if self.size >= FLUSH_AT:
@@ -127,7 +143,7 @@ class _Text:
 
     def blank(self, wanted: bool = True) -> None:
         if wanted:
-            self.line("")
+            self.blanks += 1
 
     def flush(self) -> None:
         if self.parts:
@@ -136,45 +152,65 @@ class _Text:
             self.size = 0
 
     def chunks(self, chunks: Iterable[bytes]) -> None:
+        if self.blanks:
+            self.parts.extend([""] * self.blanks)
+            self.blanks = 0
         self.flush()
         for chunk in chunks:
             self.write(chunk)
 
+    def end(self, owner: Laid) -> None:
+        """The end of the file: the blank lines after its last line, and everything said."""
+        kept = owner.layout.get(END_OF_FILE) if owner.layout is not None and self.keep else None
+        if kept is not None and kept.leading is not None:
+            self.parts.extend(kept.leading)
+        else:
+            self.parts.extend([""] * self.blanks)
+        self.blanks = 0
+        self.flush()
 
-def write_document(asset: Asset, write: Callable[[bytes], object], layout: Layout, newline: str) -> None:
-    """Write ``asset`` (checked writable) as ``layout`` says, to ``write``."""
-    out = _Text(write, newline)
+
+def write_document(asset: Asset, write: Callable[[bytes], object], layout: Layout, newline: str,
+                   keep: bool = True) -> None:
+    """Write ``asset`` (checked writable) as ``layout`` says, to ``write``; with ``keep``,
+    its sections' layout trivia too where it is written in its own dialect and profile."""
+    write_lines(asset, Text(write, newline, keep and not converted(asset, layout)), layout)
+
+
+def write_lines(asset: Asset, out: Text, layout: Layout) -> None:
+    """Every line of ``asset`` as ``layout`` says, to ``out``, then its end."""
     blanks = layout.blank_lines
     title, version, date = written_header(asset, layout)
     for tag, value in (("HEADER_TITLE", title), ("HEADER_VERSION", version), ("HEADER_DATE", date)):
         if value is not None:
-            out.line(f"{tag} {value}")
+            out.line(f"{tag} {value}", asset, tag)
     out.blank(blanks)
     counted = len(asset.objects)
     if layout.objects_count_nodes and asset.hierarchy is not None and asset.hierarchy.nodes:
         counted = len(asset.hierarchy.nodes)
-    out.line(f"NUMBER_OF_OBJECTS {counted}")
+    out.line(f"NUMBER_OF_OBJECTS {counted}", asset, "NUMBER_OF_OBJECTS")
     out.blank(blanks)
     flags = written_flags(asset, layout)
     widths = dict(zip(layout.flags, layout.flag_widths, strict=True))
     for name, on in flags.items():
         width = widths.get(name, layout.flag_widths[0] if layout.flag_widths else 0)
-        out.line(f"{name.ljust(max(width, len(name) + 1)) if width else name + ' '}{'on' if on else 'off'}")
+        out.line(f"{name.ljust(max(width, len(name) + 1)) if width else name + ' '}{'on' if on else 'off'}",
+                 asset, name)
     if layout.name == "rtg18":
-        out.line(f"TEXTURE_MODE {asset.texture_mode or _texture_mode(asset)}")
+        out.line(f"TEXTURE_MODE {asset.texture_mode or _texture_mode(asset)}", asset, "TEXTURE_MODE")
     out.blank(blanks)
     if asset.materials or flags.get("OUTPUT_MATERIALS", False) and layout.name != "rtg18":
-        _materials(out, asset.materials, layout)
+        _materials(out, asset, layout)
     if asset.hierarchy is not None:
         _hierarchy(out, asset, layout)
     counters = flags.get("SHOW_INDEX_COUNTERS", False)
     for obj in asset.objects:
-        _object(out, asset, obj, layout, counters, newline)
+        _object(out, asset, obj, layout, counters, out.newline)
     if asset.animation is not None:
         _animation(out, asset, layout)
     if asset.texture_table is not None:
         _texture_table(out, asset, flags.get("SHOW_INDEX_COUNTERS", False))
-    out.flush()
+    out.end(asset)
 
 
 def _texture_mode(asset: Asset) -> str:
@@ -186,91 +222,92 @@ def _reals(values: object, decimals: int) -> str:
     return " ".join(fixed_text(v, decimals) for v in np.asarray(values, dtype=np.float64).reshape(-1).tolist())
 
 
-def _materials(out: _Text, materials: list[Material], layout: Layout) -> None:
+def _materials(out: Text, asset: Asset, layout: Layout) -> None:
     pad = layout.material_indent
-    out.line(f"MATERIAL_LIST {len(materials)}")
+    materials = asset.materials
+    out.line(f"MATERIAL_LIST {len(materials)}", asset, "MATERIAL_LIST")
     for k, material in enumerate(materials):
-        out.line(f"{pad}MATERIAL {k}")
+        out.line(f"{pad}MATERIAL {k}", material, "MATERIAL")
         if material.name is not None:
-            out.line(f"{pad}NAME {material.name}")
+            out.line(f"{pad}NAME {material.name}", material, "NAME")
         for tag, attribute in _COLOURS:
             value = getattr(material, attribute)
             if value is not None:
-                out.line(f"{pad}{tag} {_reals(value, layout.decimals)}")
+                out.line(f"{pad}{tag} {_reals(value, layout.decimals)}", material, tag)
         for tag, scalar in (("SHININESS", material.shininess), ("TRANSPARENCY", material.transparency)):
             if scalar is not None:
-                out.line(f"{pad}{tag} {fixed_text(scalar, layout.decimals)}")
+                out.line(f"{pad}{tag} {fixed_text(scalar, layout.decimals)}", material, tag)
         if material.texture_name is not None:
-            out.line(f"{pad}TEXTURE_NAME {material.texture_name}")
-        for item in material.texture_files:
+            out.line(f"{pad}TEXTURE_NAME {material.texture_name}", material, "TEXTURE_NAME")
+        for j, item in enumerate(material.texture_files):
             if item.channel is None:
-                out.line(f"{pad}TEXTURE_FILENAME {item.path}")
+                out.line(f"{pad}TEXTURE_FILENAME {item.path}", material, path_key("TEXTURE_FILENAME", j))
             else:
-                out.line(f"{pad}FILENAME {item.channel} file {item.path}")
+                out.line(f"{pad}FILENAME {item.channel} file {item.path}", material, path_key("FILENAME", j))
         out.blank(layout.blank_lines)
-    out.line("END_MATERIAL_LIST")
+    out.line("END_MATERIAL_LIST", asset, "END_MATERIAL_LIST")
     out.blank(layout.blank_lines)
 
 
-def _transforms(out: _Text, item: HierarchyNode | FrameRecord, pad: str, layout: Layout) -> None:
+def _transforms(out: Text, item: HierarchyNode | FrameRecord, pad: str, layout: Layout) -> None:
     decimals = layout.transform_decimals
     written = False
     for tag, attribute in _VECTORS:
         value = getattr(item, attribute)
         if value is not None:
-            out.line(f"{pad}{tag} {_reals(value, decimals)}")
+            out.line(f"{pad}{tag} {_reals(value, decimals)}", item, tag)
             written = True
     out.blank(layout.blank_lines and written)
     if item.ltm is not None:
         for k, row in enumerate(np.asarray(item.ltm, dtype=np.float64).tolist()):
-            out.line(f"{pad}ltm{k}: {_reals(row, decimals)}")
+            out.line(f"{pad}ltm{k}: {_reals(row, decimals)}", item, f"ltm{k}:")
         out.blank(layout.blank_lines)
     for tag, value in (("localTM:", item.local_tm), ("worldTM:", item.world_tm)):
         if value is not None:
-            out.line(f"{pad}{tag} {_reals(value, decimals)}")
+            out.line(f"{pad}{tag} {_reals(value, decimals)}", item, tag)
 
 
-def _hierarchy(out: _Text, asset: Asset, layout: Layout) -> None:
+def _hierarchy(out: Text, asset: Asset, layout: Layout) -> None:
     hierarchy = asset.hierarchy
     assert hierarchy is not None
     nodes = hierarchy.nodes
     level = hierarchy.info_level or info_level(nodes)
     top = sum(1 for n in nodes if n.parent is None)
-    out.line(f"HIERARCHY_LIST {level} {top} top_level")
+    out.line(f"HIERARCHY_LIST {level} {top} top_level", hierarchy, "HIERARCHY_LIST")
     for node, depth in zip(nodes, hierarchy.levels(), strict=True):
-        out.line(f"{layout.level_indent * depth}{depth} {node.kind} {node.name}")
+        out.line(f"{layout.level_indent * depth}{depth} {node.kind} {node.name}", node, NODE)
         _transforms(out, node, layout.level_indent * (depth + 1), layout)
-    out.line("END_HIERARCHY_LIST")
+    out.line("END_HIERARCHY_LIST", hierarchy, "END_HIERARCHY_LIST")
     out.blank(layout.blank_lines)
 
 
-def _object(out: _Text, asset: Asset, obj: RtgObject, layout: Layout, counters: bool, newline: str) -> None:
+def _object(out: Text, asset: Asset, obj: RtgObject, layout: Layout, counters: bool, newline: str) -> None:
     counted = [f"v{obj.vertices.shape[0]}"]
     if obj.normals is not None:
         counted.append(f"n{obj.normals.shape[0]}")
     if obj.texcoords is not None:
         counted.append(f"t{obj.texcoords.shape[0]}")
     counted.append(f"p{len(obj.polygons)}")
-    out.line(f"OBJECT_START {obj.name} {' '.join(counted)}")
+    out.line(f"OBJECT_START {obj.name} {' '.join(counted)}", obj, "OBJECT_START")
     if obj.material is not None:
         material = asset.material_of(obj)
         name = f" {material.name}" if material is not None and material.name is not None else ""
-        out.line(f"USES_MATERIAL {obj.material}{name}")
+        out.line(f"USES_MATERIAL {obj.material}{name}", obj, "USES_MATERIAL")
     out.blank(layout.blank_lines)
-    out.line(f"VERTEX {obj.space}" if obj.space is not None else "VERTEX")
+    out.line(f"VERTEX {obj.space}" if obj.space is not None else "VERTEX", obj, "VERTEX")
     _rows(out, obj.vertices, layout, counters, newline)
     for tag, rows in (("COLOR", obj.colors), ("NORMAL", obj.normals), ("TEXCOORD", obj.texcoords)):
         if rows is not None:
-            out.line(tag)
+            out.line(tag, obj, tag)
             _rows(out, rows, layout, counters, newline, colors=tag == "COLOR")
-    out.line("POLYGON")
+    out.line("POLYGON", obj, "POLYGON")
     out.chunks(polygon_lines(obj.polygons, decimals=layout.decimals, counters=counters,
                              num_verts=layout.num_verts, trailing_space=layout.trailing_space, newline=newline))
-    out.line(f"OBJECT_END {obj.name}" if layout.object_end_name else "OBJECT_END")
+    out.line(f"OBJECT_END {obj.name}" if layout.object_end_name else "OBJECT_END", obj, "OBJECT_END")
     out.blank(layout.blank_lines)
 
 
-def _rows(out: _Text, rows: np.ndarray, layout: Layout, counters: bool, newline: str, colors: bool = False) -> None:
+def _rows(out: Text, rows: np.ndarray, layout: Layout, counters: bool, newline: str, colors: bool = False) -> None:
     if rows.shape[0]:
         out.chunks(list_lines(np.asarray(rows, dtype=np.float64), decimals=layout.decimals,
                               indent=layout.row_indent, counters=counters, gap=layout.counter_gap,
@@ -278,30 +315,32 @@ def _rows(out: _Text, rows: np.ndarray, layout: Layout, counters: bool, newline:
     out.blank(layout.blank_lines)
 
 
-def _animation(out: _Text, asset: Asset, layout: Layout) -> None:
+def _animation(out: Text, asset: Asset, layout: Layout) -> None:
     animation = asset.animation
     assert animation is not None
     pad = layout.frame_indent
-    out.line("ANIMATION_LIST")
+    out.line("ANIMATION_LIST", animation, "ANIMATION_LIST")
     for frame in animation.frames:
-        out.line(f"{pad}FRAME {color_text(frame.number, layout.transform_decimals)}")
+        out.line(f"{pad}FRAME {color_text(frame.number, layout.transform_decimals)}", frame, "FRAME")
         for item in frame.records:
             if item.name is not None:
-                out.line(f"{pad * 2}OBJECT {item.name}")
+                out.line(f"{pad * 2}OBJECT {item.name}", item, "OBJECT")
             _transforms(out, item, pad * 3, layout)
-    out.line("END_ANIMATION_LIST")
+    out.line("END_ANIMATION_LIST", animation, "END_ANIMATION_LIST")
     out.blank(layout.blank_lines)
 
 
-def _texture_table(out: _Text, asset: Asset, counters: bool) -> None:
+def _texture_table(out: Text, asset: Asset, counters: bool) -> None:
     table = asset.texture_table
     assert table is not None
     header = table.header_bytes if table.header_bytes is not None else len(bin_header(asset))
-    out.line(f"TEXTURE_TABLE {table.bin_name} {len(table.entries)} entries (header: {header} bytes)")
+    out.line(f"TEXTURE_TABLE {table.bin_name} {len(table.entries)} entries (header: {header} bytes)",
+             table, "TEXTURE_TABLE")
     for k, entry in enumerate(table.entries):
         lead = f"{k} " if counters else ""
-        out.line(f"{lead}{entry.pixel_format} {entry.width} {entry.height} {entry.shader} {entry.size}")
-    out.line(f"END_TEXTURE_TABLE {table.bin_name}")
+        out.line(f"{lead}{entry.pixel_format} {entry.width} {entry.height} {entry.shader} {entry.size}",
+                 entry, ENTRY)
+    out.line(f"END_TEXTURE_TABLE {table.bin_name}", table, "END_TEXTURE_TABLE")
 
 
 def bin_header(asset: Asset) -> bytes:

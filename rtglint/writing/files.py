@@ -2,11 +2,13 @@
 
 :func:`write_asset` checks that the asset can be written as asked
 (:mod:`rtglint.writing.refusals`) before it writes a byte, then streams it in its
-dialect's canonical layout. :func:`write_file` writes to a temporary file in the target's
-folder and renames it over the target once complete (``os.replace``), so a failure leaves
-nothing half-written and the old file, if any, as it was; an rtg18 asset with a texture
-table gets its ``.bin`` beside it the same way (the header and each entry's pixels, as
-:meth:`Asset.pixels` gives them), unless ``bin`` is False.
+dialect's canonical layout, with the layout trivia its sections keep
+(:mod:`rtglint.asset.layout`) when it is written in its own dialect and profile.
+:func:`write_file` writes to a temporary file in the target's folder and renames it over
+the target once complete (``os.replace``), so a failure leaves nothing half-written and
+the old file, if any, as it was; an rtg18 asset with a texture table gets its ``.bin``
+beside it the same way (the header and each entry's pixels, as :meth:`Asset.pixels` gives
+them), unless ``bin`` is False.
 """
 
 from __future__ import annotations
@@ -56,9 +58,10 @@ def newline_of(asset: Asset, dialect: Dialect, profile: Profile | None, newline:
 
 
 def write_asset(asset: Asset, stream: BinaryIO, *, dialect: Dialect | str | None = None,
-                profile: Profile | str | None = None, newline: str | None = None) -> None:
+                profile: Profile | str | None = None, newline: str | None = None, layout: bool = True) -> None:
     """Write ``asset`` to a binary ``stream`` (checked first: nothing is written when a part
-    cannot be). The ``.bin`` of a texture table is not written (see :func:`write_bin`)."""
+    cannot be), with the layout trivia of its sections unless ``layout`` is False. The
+    ``.bin`` of a texture table is not written (see :func:`write_bin`)."""
     chosen, kind = resolve(asset, dialect, profile)
     check_writable(asset, chosen)
     end = newline_of(asset, chosen, kind, newline)
@@ -71,7 +74,7 @@ def write_asset(asset: Asset, stream: BinaryIO, *, dialect: Dialect | str | None
     from rtglint.writing.document import write_document
     from rtglint.writing.layouts import layout_for
 
-    write_document(asset, stream.write, layout_for(chosen, kind), end)
+    write_document(asset, stream.write, layout_for(chosen, kind), end, keep=layout)
 
 
 def bin_bytes(asset: Asset) -> Iterator[bytes]:
@@ -123,7 +126,8 @@ def _umask() -> int:
 
 
 def write_file(asset: Asset, path: str | os.PathLike[str], *, dialect: Dialect | str | None = None,
-               profile: Profile | str | None = None, newline: str | None = None, bin: bool = True) -> list[Path]:
+               profile: Profile | str | None = None, newline: str | None = None, bin: bool = True,
+               layout: bool = True) -> list[Path]:
     """Write ``asset`` to ``path`` atomically (and, for an rtg18 texture table, its ``.bin``
     beside it, named as the table says); returns the files written."""
     target = Path(path)
@@ -141,7 +145,7 @@ def write_file(asset: Asset, path: str | os.PathLike[str], *, dialect: Dialect |
             raise WriteError(f"the texture table's .bin {table.bin_name!r} cannot be written beside "
                              f"{target.name}: {why}")
     with _replacing(target) as handle:
-        write_asset(asset, handle, dialect=chosen, profile=kind, newline=newline)
+        write_asset(asset, handle, dialect=chosen, profile=kind, newline=newline, layout=layout)
     if parts and table is not None:
         bin_path = target.parent / table.bin_name
         with _replacing(bin_path) as handle:

@@ -3,7 +3,7 @@
 rtg18 has no materials and no animation; rtg20 has no texture table, no per-polygon ``T``
 and colour tails, no ``TEXTURE_MODE`` and no ``HEADER_DATE``; an AnimRTG stream is only a
 stream, and only AnimRTG holds one. Every dialect needs names without white space (a
-name is one token) and text without line ends.
+name is one token), text without line ends, and layout trivia of spaces and TABs only.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import re
 
 import numpy as np
 
+from rtglint.asset.layout import layout_faults
 from rtglint.asset.model import Asset, RtgObject
 from rtglint.reading.dialect import Dialect
 
@@ -153,4 +154,19 @@ def _text_faults(asset: Asset) -> list[str]:
         for k, frame in enumerate(asset.animation.frames):
             for j, item in enumerate(frame.records):
                 name(f"frame {k}'s record {j}", item.name, required=False)
+    for section in asset.sections():
+        if section.layout:
+            out += layout_faults(section.layout, _section_name(asset, section))
     return out
+
+
+def _section_name(asset: Asset, section: object) -> str:
+    """How a refusal names a section with a layout."""
+    for what, items in (("material", asset.materials), ("object", asset.objects),
+                        ("node", asset.hierarchy.nodes if asset.hierarchy else []),
+                        ("texture entry", asset.texture_table.entries if asset.texture_table else []),
+                        ("frame", asset.animation.frames if asset.animation else [])):
+        for k, item in enumerate(items):
+            if item is section:
+                return f"{what} {k}"
+    return "the asset" if section is asset else type(section).__name__
