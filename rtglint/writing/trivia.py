@@ -46,7 +46,7 @@ def read_layout(asset: Asset, document: Document) -> None:
         return  # a stream is lines of rows only
     dialect = Dialect(asset.dialect)
     profile = Profile(asset.profile) if asset.profile is not None else None
-    recorder = Recorder(document.source, dict(_sections(asset, document)))
+    recorder = Recorder(document.source, dict(_sections(asset, document)), asset.newline or "\n")
     write_lines(asset, recorder, layout_for(dialect, profile))
 
 
@@ -138,13 +138,93 @@ def source_lines(source: object) -> Lines:
     return lines
 
 
+NEAR = 64  # lines further ahead than this are skipped by counting line ends a chunk at a time
+CHUNK = 1 << 16
+BACK = 4096  # lines further back than this are found again from the top
+
+
+class TextLines:
+    """The lines of a text that holds every line of its file, asked for near one another
+    (as the writer's lines come, in the file's order): the start of the line last found is
+    kept, and the next is found from there, by line ends counted with numpy a chunk at a
+    time over a long stretch of rows (a few hundred microseconds for 20 MB), by a search
+    for each over a short one."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.line = 1
+        self.start = 0
+
+    def start_of(self, line: int) -> int | None:
+        """The offset of the start of ``line`` (1-based), None past the last line."""
+        text = self.text
+        if line < self.line:
+            if line < 1:
+                return None
+            if self.line - line > BACK:
+                self.line, self.start = 1, 0
+            else:
+                start = self.start
+                for _ in range(self.line - line):
+                    start = text.rfind("\n", 0, start - 1) + 1
+                self.line, self.start = line, start
+                return start
+        ahead = line - self.line
+        start = self.start
+        if ahead > NEAR:
+            import numpy as np
+
+            average = start // max(self.line, 1)
+            size = min(CHUNK, ahead * (average + average // 4 + 8))  # lines as long as those so far
+            while True:
+                chunk = text[start : start + size]
+                size = CHUNK
+                if not chunk:
+                    return None
+                ends = np.frombuffer(chunk.encode("latin-1"), dtype=np.uint8) == 10
+                count = int(np.count_nonzero(ends))
+                if count >= ahead:
+                    start += int(np.flatnonzero(ends)[ahead - 1]) + 1
+                    break
+                ahead -= count
+                start += len(chunk)
+            ahead = 0
+        for _ in range(ahead):
+            end = text.find("\n", start)
+            if end < 0:
+                return None
+            start = end + 1
+        if start >= len(text) and line > 1:
+            return None  # a final line end does not open a line
+        self.line, self.start = line, start
+        return start
+
+    def line_text(self, line: int) -> str:
+        """``line`` without its line end ('' past the last line), as
+        :meth:`SourceText.line_text` reads it."""
+        start = self.start_of(line)
+        if start is None:
+            return ""
+        end = self.text.find("\n", start)
+        return self.text[start : end if end >= 0 else len(self.text)].rstrip("\r")
+
+
 class Recorder(Text):
     """The writer's lines held against the source's: writes nothing, and sets the layout of
-    each section whose lines differ."""
+    each section whose lines differ.
 
-    def __init__(self, source: SourceText, sections: dict[int, tuple[Laid, object]]) -> None:
-        super().__init__(lambda _: None, "\n", keep=False)
+    A line as written is first looked for at its own line of the source's text
+    (:meth:`_as_written`): there after exactly as many empty lines as the writer writes
+    before it, it is as the profile writes it, which is what most lines of most files are.
+    Only a line not found so is split into words and white space and compared. A text
+    that stands for big lists by one line each (a hollowed text, its ``data`` the file's
+    bytes) has its lines read with :meth:`SourceText.line_text`."""
+
+    def __init__(self, source: SourceText, sections: dict[int, tuple[Laid, object]], newline: str) -> None:
+        super().__init__(lambda _: None, newline, keep=False)
         self.source = source
+        self.text = source.text
+        self.whole = TextLines(source.text) if source.data is None else None
         self.sections = sections
         self.owner: int | None = None
         self.lines: Lines = {}
@@ -153,9 +233,9 @@ class Recorder(Text):
     def line(self, text: str, owner: Laid, key: str) -> None:
         blanks, self.blanks = self.blanks, 0
         where = self._lines(owner).get(key)
-        if where is None:
+        if where is None or self._as_written(where, text, blanks):
             return
-        read = self.source.line_text(where)
+        read = self._line_text(where)
         leading = self._blank_lines_before(where)
         self._keep(owner, key, line_layout(read, text, leading, blanks))
 
@@ -164,10 +244,28 @@ class Recorder(Text):
 
     def end(self, owner: Laid) -> None:
         blanks, self.blanks = self.blanks, 0
-        last = self.source.line_count
-        leading = self._blank_lines_before(last + 1)
+        leading = self._blank_lines_at_end()
         if len(leading) != blanks or any(leading):
             self._keep(owner, END_OF_FILE, LineLayout(leading=leading))
+
+    def _as_written(self, where: int, text: str, blanks: int) -> bool:
+        """Whether line ``where`` of the source is ``text``, after exactly ``blanks`` empty
+        lines, all with the file's line end."""
+        if self.whole is None:
+            return False
+        first = where - blanks  # the first of the blank lines, or the line
+        start = self.whole.start_of(first)
+        wanted = self.newline * blanks + text + self.newline
+        if start is None or not self.text.startswith(wanted, start):
+            return False
+        if first > 1:
+            previous = self.text.rfind("\n", 0, start - 1) + 1
+            if not self.text[previous:start].strip(" \t\r\n"):
+                return False  # more blank lines than written
+        return True
+
+    def _line_text(self, line: int) -> str:
+        return self.whole.line_text(line) if self.whole is not None else self.source.line_text(line)
 
     def _keep(self, owner: Laid, key: str, kept: LineLayout | None) -> None:
         if kept is None:
@@ -189,10 +287,27 @@ class Recorder(Text):
         found: list[str] = []
         k = line - 1
         while k >= 1:
-            text = self.source.line_text(k)
+            text = self._line_text(k)
             if text.strip(" \t"):
                 break
             found.append(text)
             k -= 1
+        found.reverse()
+        return tuple(found)
+
+    def _blank_lines_at_end(self) -> tuple[str, ...]:
+        """The blank lines after the file's last line that is not blank (read from the
+        text's end, which is the file's: a list left out of the text is followed by the
+        line that closes its object)."""
+        source = self.text
+        end = len(source) - 1 if source.endswith("\n") else len(source)
+        found: list[str] = []
+        while end > 0:
+            start = source.rfind("\n", 0, end) + 1
+            text = source[start:end].rstrip("\r")
+            if text.strip(" \t") or start == 0:
+                break
+            found.append(text)
+            end = start - 1
         found.reverse()
         return tuple(found)
