@@ -7,6 +7,7 @@ dump is a ``LoadError`` whose one-line message names the place.
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -36,10 +37,12 @@ def _valid(document: dict[str, Any], what: str) -> None:
 
 def _check(path: Path) -> None:
     asset = rtglint.load(path, strict=False)
-    for options in ({}, {"arrays": False}, {"spans": True}):
+    for options in ({}, {"arrays": False}, {"spans": True}, {"layout": True, "spans": True}):
         _valid(json.loads(rtglint.dumps(asset, **options)), f"{path.name} {options}")
     back = rtglint.load_dump(rtglint.dumps(asset, spans=True))
     assert differences(asset, back) == [], path.name
+    kept = rtglint.load_dump(rtglint.dumps(asset, layout=True))
+    assert [s.layout for s in kept.sections()] == [s.layout for s in asset.sections()], path.name
 
 
 def test_the_schema_is_a_2020_12_schema_with_a_description_on_every_property() -> None:
@@ -154,6 +157,58 @@ def test_a_bad_dump_is_a_load_error_naming_the_place(change: Any, message: str) 
     with pytest.raises(rtglint.LoadError) as caught:
         rtglint.load_dump(document)
     assert message in str(caught.value) and "\n" not in str(caught.value)
+
+
+def _written(asset: rtglint.Asset) -> bytes:
+    out = io.BytesIO()
+    rtglint.write(asset, out)
+    return out.getvalue()
+
+
+def test_a_dump_with_its_layout_writes_the_file_back_byte_for_byte() -> None:
+    edited = PLANE.read_bytes().replace(b"    NAME lambert2\r\n", b"\tNAME  lambert2 \r\n\r\n")
+    files = {path.name: path.read_bytes() for path in corpus_files()} | {"edited plane": edited}
+    for name, data in files.items():
+        asset = rtglint.loads(data)
+        document = rtglint.dump(asset, layout=True)
+        _valid(document, name)
+        assert rtglint.dump(asset)["objects"][0].keys() == document["objects"][0].keys() - {"layout"}
+        assert _written(rtglint.load_dump(json.dumps(document))) == data, name
+    document = rtglint.dump(rtglint.loads(edited), layout=True)
+    assert document["materials"][0]["layout"] == {"NAME": {"indent": "\t", "gaps": ["  "], "trailing": " "},
+                                                  "AMBIENT": {"leading": [""]}}
+    assert document["layout"] is None and document["objects"][0]["layout"] is None
+    assert _written(rtglint.load_dump(rtglint.dumps(rtglint.loads(edited)))) == PLANE.read_bytes()
+
+
+@pytest.mark.parametrize(("layout", "message"), [
+    ({"NAME": {"indent": "x"}}, "/materials/0/layout/NAME/indent: 'x' does not match"),
+    ({"NAME": {"leading": ["", "a"]}}, "/materials/0/layout/NAME/leading/1: 'a' does not match"),
+    ({"NAME": {"margin": " "}}, "/materials/0/layout/NAME: Additional properties are not allowed"),
+    ({"NAME": " "}, "/materials/0/layout/NAME: ' ' is not of type 'object'"),
+])
+def test_a_layout_that_is_not_white_space_is_a_load_error(layout: dict[str, Any], message: str) -> None:
+    document = rtglint.dump(rtglint.load(PLANE), layout=True)
+    document["materials"][0]["layout"] = layout
+    with pytest.raises(rtglint.LoadError) as caught:
+        rtglint.load_dump(document)
+    assert message in str(caught.value), str(caught.value)
+
+
+def test_the_commands_keep_a_layout_through_a_dump(tmp_path: Path) -> None:
+    edited = tmp_path / "edited.rtg"
+    edited.write_bytes(PLANE.read_bytes().replace(b"OBJECT_END\r\n", b"  OBJECT_END\t\r\n"))
+    dump = tmp_path / "edited.json"
+    for args in (["dump", "--layout", str(edited), "-o", str(dump)],
+                 ["write", str(dump), "-o", str(tmp_path / "back.rtg")],
+                 ["write", str(edited), "-o", str(tmp_path / "direct.rtg")],
+                 ["write", "--canonical", str(edited), "-o", str(tmp_path / "canonical.rtg")]):
+        done = subprocess.run([sys.executable, "-m", "rtglint", *args], capture_output=True, text=True, env=ENV,
+                              timeout=120)
+        assert done.returncode == 0, done.stderr
+    assert (tmp_path / "back.rtg").read_bytes() == edited.read_bytes()
+    assert (tmp_path / "direct.rtg").read_bytes() == edited.read_bytes()
+    assert (tmp_path / "canonical.rtg").read_bytes() == PLANE.read_bytes()
 
 
 @pytest.mark.parametrize("text", [b"not json", b"[1, 2]", b"{}"])

@@ -14,6 +14,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import re
 import stat
 import subprocess
 import sys
@@ -22,6 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from asset_inputs import CLEAN_EXAMPLES, EXAMPLES, ROOT, bench_files, clean_fixtures, corpus_files
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import rtglint
 from rtglint.asset.compare import differences
@@ -260,6 +263,193 @@ def test_lint_of_an_asset_is_the_lint_of_what_it_writes() -> None:
     assert [d.code for d in report.files[0].diagnostics] == ["RTG301"]
     assert report.files[0].path == str(EXAMPLES / "rtg20" / "plane_maya.rtg")
     assert report.exit_code() == 1
+
+
+# --- layout trivia ---------------------------------------------------------------------------
+
+def _player() -> bytes:
+    """player.rtg, edited by hand after export (skipped with a reason without the corpus)."""
+    return next(p for p in corpus_files() if p.name == HAND_EDITED).read_bytes()
+
+
+def test_a_hand_edited_file_keeps_its_white_space_and_an_edit_its_own_lines() -> None:
+    data = _player()
+    asset = rtglint.loads(data)
+    material = asset.materials[0]
+    material.name = "skin"  # an edited value: the line keeps its layout (none to keep here)
+    material.diffuse[:] = [0.5, 0.25, 1.0]
+    asset.objects[0].name = asset.hierarchy.nodes[0].name = "body"
+    asset.materials.append(rtglint.Material.make("eyes", texture_file="eyes.bmp"))  # made in Python
+    written = _written(asset)
+    lines = written.split(b"\r\n")
+    assert lines[20] == b"    NAME skin" and lines[22] == b"    DIFFUSE 0.500000 0.250000 1.000000"
+    assert lines[27] == b"\tTEXTURE_FILENAME player.bmp"  # kept: the line is still written
+    # Maya's layout for the material added (the blank line after the hand-edited material too:
+    # it is the MATERIAL line's), and no blank line before END_MATERIAL_LIST (the file's)
+    assert lines[28:39] == [b"", b"    MATERIAL 1", b"    NAME eyes", b"    AMBIENT 0.000000 0.000000 0.000000",
+                            b"    DIFFUSE 0.800000 0.800000 0.800000", b"    SPECULAR 0.000000 0.000000 0.000000",
+                            b"    EMMISION 0.000000 0.000000 0.000000", b"    SHININESS 0.000000",
+                            b"    TRANSPARENCY 0.000000", b"    TEXTURE_FILENAME eyes.bmp", b"END_MATERIAL_LIST"]
+    back = rtglint.loads(written)
+    assert _errors(back) == [] and back.materials[1].texture_file == "eyes.bmp"
+    assert differences(asset, back) == []
+    material.texture_files = []  # the TAB-indented line is no longer written: nothing of it is
+    assert b"\tTEXTURE_FILENAME" not in _written(asset) and b"\t" not in _written(asset)
+
+
+def test_a_layout_applies_only_where_the_asset_is_written_as_it_was_read() -> None:
+    data = _player()
+    asset = rtglint.loads(data)
+    canonical = _written(asset, layout=False)
+    assert canonical != data and b"\t" not in canonical
+    assert rtglint.loads(canonical).layout is None  # Maya's own layout: nothing to keep
+    assert b"\t" not in _written(asset, profile="poweranimator")  # another exporter's layout
+    asset.reset_layout()
+    assert all(section.layout is None for section in asset.sections()) and _written(asset) == canonical
+
+
+def test_a_layout_that_is_not_white_space_is_refused(tmp_path: Path) -> None:
+    asset = rtglint.load(EXAMPLES / "rtg20" / "plane_maya.rtg")
+    asset.objects[0].layout = {"VERTEX": LineLayout(indent="x")}
+    with pytest.raises(rtglint.WriteError, match="object 0's layout of 'VERTEX' holds more than spaces and TABs"):
+        rtglint.write(asset, tmp_path / "x.rtg")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_every_kind_of_section_keeps_its_lines() -> None:
+    """A TAB before, two spaces inside, spaces after, and a blank line before a line of each
+    kind of section, in a file of each dialect: all kept, each in its own section."""
+    robot = (EXAMPLES / "rtg20" / "robot_poweranimator.rtg").read_bytes()
+    cases = {
+        "plane_maya.rtg": ((EXAMPLES / "rtg20" / "plane_maya.rtg").read_bytes(),
+                           ["HEADER_VERSION", "OUTPUT_LOCAL", "MATERIAL_LIST", "SHININESS", "0 P",
+                            "END_HIERARCHY_LIST", "NORMAL", "OBJECT_END"]),
+        "robot_poweranimator.rtg": (robot, ["NUMBER_OF_OBJECTS", "NAME", "FILENAME", "HIERARCHY_LIST", "1 P arm",
+                                            "tran: 1.0000", "ANIMATION_LIST", "FRAME 2", "OBJECT arm",
+                                            "OBJECT_END arm", "END_ANIMATION_LIST"]),
+        "robot as Maya writes it": (_written(rtglint.loads(robot), profile="maya"),
+                                    ["0 G robot", "1 P arm", "scal:", "FRAME 3", "OBJECT arm", "rPiv:"]),
+        "box_textured.rtg": ((EXAMPLES / "rtg18" / "box_textured.rtg").read_bytes(),
+                             ["OUTPUT_HIERARCHY", "TEXTURE_MODE", "TEXTURE_TABLE", "0 RGBA", "END_TEXTURE_TABLE",
+                              "POLYGON"]),
+    }
+    for name, (original, starts) in cases.items():
+        newline = b"\r\n" if b"\r\n" in original else b"\n"
+        lines = original.split(newline)
+        edited = list(lines)
+        for start in starts:
+            k = next(i for i, line in enumerate(lines) if line.strip().startswith(start.encode()))
+            words = lines[k].split()
+            edited[k] = b" \t" + newline + b"\t" + b"  ".join(words) + b"  "  # and a blank line before it
+        data = newline.join(edited)
+        asset = rtglint.loads(data, strict=False)
+        assert _errors(asset) == [], name
+        assert _written(asset) == data, name
+        kept = sum(len(section.layout or {}) for section in asset.sections())
+        assert kept >= len(starts), name
+        assert differences(asset, rtglint.loads(original, strict=False)) == [], name
+
+
+def _row_lines(lines: list[bytes]) -> set[int]:
+    """The lines of ``lines`` that are rows of a VERTEX, COLOR, NORMAL, TEXCOORD or POLYGON
+    list (the layout of rows is not kept: they are written in the profile's)."""
+    rows, inside = set(), False
+    for k, line in enumerate(lines):
+        words = line.split()
+        if words and re.fullmatch(rb"[A-Z][A-Z_]+", words[0]):
+            inside = words[0] in (b"VERTEX", b"COLOR", b"NORMAL", b"TEXCOORD", b"POLYGON")
+        elif inside and words:
+            rows.add(k)
+    return rows
+
+
+SPACES = st.sampled_from(["\t", "  ", " \t", "\t\t", "   ", "", " "]).map(str.encode)
+
+
+@st.composite
+def _mutated(draw: st.DrawFn, keyword_lines_only: bool) -> tuple[str, bytes]:
+    """An example with its white space changed: indents, gaps between words, trailing
+    white space, blank lines (empty, or white space only) added and taken out."""
+    path = draw(st.sampled_from(TEXT_EXAMPLES if keyword_lines_only else CLEAN_EXAMPLES))
+    data = path.read_bytes()
+    newline = b"\r\n" if b"\r\n" in data else b"\n"
+    lines = data.split(newline)
+    final = lines[-1] == b""
+    if final:
+        lines.pop()
+    for _ in range(draw(st.integers(1, 6))):
+        rows = _row_lines(lines) if keyword_lines_only else set()
+        k = draw(st.integers(0, len(lines) - (0 if keyword_lines_only else 1)))
+        kind = draw(st.sampled_from(["indent", "gap", "trailing", "blank", "unblank"]))
+        if k == len(lines) or k in rows:
+            if kind != "blank" or k in rows:
+                continue
+            lines.append(draw(SPACES))  # blank lines at the end of the file
+            continue
+        line, space = lines[k], draw(SPACES)
+        words = line.split()
+        if kind == "indent" and words:
+            lines[k] = space + line.lstrip(b" \t")
+        elif kind == "gap" and len(words) > 1:
+            at = draw(st.integers(1, len(words) - 1))
+            lead = line[: len(line) - len(line.lstrip(b" \t"))]
+            tail = line[len(line.rstrip(b" \t")):]
+            lines[k] = lead + b" ".join(words[:at]) + (space or b" ") + b" ".join(words[at:]) + tail
+        elif kind == "trailing" and words:
+            lines[k] = line.rstrip(b" \t") + space
+        elif kind == "blank":
+            lines.insert(k, space)  # before line k
+        elif kind == "unblank" and not words:
+            del lines[k]
+    return path.name, newline.join(lines) + (newline if final else b"")
+
+
+TEXT_EXAMPLES = [p for p in CLEAN_EXAMPLES if p.suffix == ".rtg"]  # not the AnimRTG streams: rows only
+
+
+@settings(max_examples=150, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(case=_mutated(keyword_lines_only=True))
+def test_white_space_changed_around_keyword_lines_writes_back_byte_for_byte(case: tuple[str, bytes]) -> None:
+    name, data = case
+    asset = rtglint.loads(data, strict=False)
+    written = _written(asset)
+    assert written == data, name
+    if not _errors(rtglint.loads((EXAMPLES / _folder(name) / name).read_bytes(), strict=False)):
+        assert _errors(asset) == [], name
+
+
+@settings(max_examples=150, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(case=_mutated(keyword_lines_only=False))
+def test_white_space_changed_anywhere_reads_back_the_same_and_lints_clean(case: tuple[str, bytes]) -> None:
+    name, data = case
+    asset = rtglint.loads(data, strict=False)
+    written = _written(asset)
+    back = rtglint.loads(written, dialect=asset.dialect, profile=asset.profile, strict=False)
+    assert differences(asset, back) == [], name
+    if not _errors(asset):
+        assert _errors(back) == [], name
+    assert _written(back) == written, f"{name}: the writer's own file does not write back byte for byte"
+
+
+def _folder(name: str) -> str:
+    return next(p.parent.name for p in CLEAN_EXAMPLES if p.name == name)
+
+
+def test_lines_read_forward_are_the_source_lines() -> None:
+    """The cursor the layout reader finds lines with gives each line as SourceText does,
+    whatever the order they are asked for in (far ahead, back, past the end)."""
+    from rtglint.reading.source import SourceText
+    from rtglint.writing.trivia import TextLines
+
+    rng = np.random.default_rng(5)
+    for text in ("", "a", "a\n", "a\r\n\r\nb", "\n\n", "x\n" * 3000 + "y  \r\nz"):
+        source, lines = SourceText(text), TextLines(text)
+        count = source.line_count
+        asked = [int(k) for k in rng.integers(1, count + 3, 300)] + list(range(1, count + 2))
+        for line in asked:
+            assert lines.line_text(line) == source.line_text(line), (text[:20], line)
 
 
 # --- the bulk text is the scalar text ---------------------------------------------------------
