@@ -1,8 +1,9 @@
 """The writers: ``rtglint.write`` / ``rtglint write``.
 
 * ``write(load(x))`` is byte for byte ``x`` for every real Maya export of the corpus (the
-  one file edited by hand after export differs in its edited lines only) and for every
-  file the writer wrote; the bench generator's files of every dialect come back identical.
+  one edited by hand after export too: its layout trivia are kept) and for every file the
+  writer wrote; the bench generator's files of every dialect come back identical; so does
+  an example whose white space around its keyword lines was changed (hypothesis).
 * For every other valid file (examples, rule fixtures that lint clean), ``load(write(load(x)))``
   holds the same content as ``load(x)``, and what is written lints with no error.
 * An asset a dialect cannot hold is refused, naming the part, and nothing is written.
