@@ -24,12 +24,12 @@ from __future__ import annotations
 
 import base64
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from rtglint.asset.errors import LoadError
-from rtglint.asset.layout import Laid, Layout, LineLayout
+from rtglint.asset.layout import LineLayout
 from rtglint.asset.model import (
     CRLF,
     LF,
@@ -50,6 +50,9 @@ from rtglint.asset.model import (
     TextureTable,
 )
 from rtglint.reading.source import Span
+
+if TYPE_CHECKING:
+    from rtglint.asset.layout import Laid, Layout
 
 SCHEMA = "document.schema.json"
 SCHEMA_VERSION = "1"

@@ -32,15 +32,18 @@ layout) and mixed line ends (the asset has one ``newline``).
 from __future__ import annotations
 
 import re
-from typing import Protocol
+from typing import TYPE_CHECKING
 
 from rtglint.support.records import record
+
+if TYPE_CHECKING:
+    from typing import Protocol
 
 END_OF_FILE = "END_OF_FILE"  # the asset's key for the blank lines after the last line
 NODE = "node"  # a hierarchy node's key for its ``<level> <G|P> <name>`` line
 ENTRY = "entry"  # a texture entry's key for its line
-_WORD = re.compile(r"[^ \t]+")
-WHITE = re.compile(r"[ \t]*")  # what a layout's strings may hold
+_WORD = r"[^ \t]+"  # compiled on first use (re's cache): a file in its profile's layout never splits a line
+WHITE = r"[ \t]*"  # what a layout's strings may hold
 
 
 @record
@@ -62,10 +65,11 @@ class LineLayout:
 Layout = dict[str, LineLayout]  # a section's layout: a line's key -> how it differs
 
 
-class Laid(Protocol):
-    """A section: what has a ``layout``."""
+if TYPE_CHECKING:
+    class Laid(Protocol):
+        """A section: what has a ``layout``."""
 
-    layout: Layout | None
+        layout: Layout | None
 
 
 def path_key(tag: str, index: int) -> str:
@@ -80,7 +84,7 @@ def spaces(text: str) -> tuple[list[str], list[str]]:
     words: list[str] = []
     around: list[str] = []
     end = 0
-    for match in _WORD.finditer(text):
+    for match in re.finditer(_WORD, text):
         around.append(text[end : match.start()])
         words.append(match.group())
         end = match.end()
@@ -137,6 +141,6 @@ def layout_faults(layout: Layout | None, where: str) -> list[str]:
             out.append(f"{where}'s layout of {key!r} is a {type(kept).__name__}, not a LineLayout")
             continue
         texts = [*(kept.leading or ()), kept.indent or "", *(kept.gaps or ()), kept.trailing or ""]
-        if not all(WHITE.fullmatch(text) for text in texts):
+        if not all(re.fullmatch(WHITE, text) for text in texts):
             out.append(f"{where}'s layout of {key!r} holds more than spaces and TABs")
     return out

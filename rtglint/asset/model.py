@@ -32,12 +32,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from rtglint.asset.layout import Laid, Layout
 from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.source import Span
 from rtglint.support.records import record
 
 if TYPE_CHECKING:
+    from rtglint.asset.layout import Laid, Layout
     from rtglint.results.diagnostics import Diagnostic
 
 CRLF = "\r\n"

@@ -14,10 +14,11 @@ The text goes to ``write`` a chunk at a time (a few hundred KiB), never as one s
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from rtglint.asset.layout import END_OF_FILE, ENTRY, NODE, Laid, laid_out, path_key
+from rtglint.asset.layout import END_OF_FILE, ENTRY, NODE, laid_out, path_key
 from rtglint.asset.model import (
     MAYA_FLAGS,
     POWERANIMATOR_FLAGS,
@@ -31,6 +32,9 @@ from rtglint.reading.dialect import Dialect, Profile
 from rtglint.writing.layouts import Layout
 from rtglint.writing.numbers import color_text, fixed_text
 from rtglint.writing.rows import list_lines, polygon_lines
+
+if TYPE_CHECKING:
+    from rtglint.asset.layout import Laid
 
 FLUSH_AT = 1 << 18  # small lines are handed on in blocks of about this many characters
 _COLOURS = (("AMBIENT", "ambient"), ("DIFFUSE", "diffuse"), ("SPECULAR", "specular"), ("EMMISION", "emission"))

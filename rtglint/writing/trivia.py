@@ -14,8 +14,9 @@ is that of the keyword lines: a few microseconds each, nothing per row.
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING
 
-from rtglint.asset.layout import END_OF_FILE, ENTRY, NODE, Laid, LineLayout, line_layout, path_key
+from rtglint.asset.layout import END_OF_FILE, ENTRY, NODE, LineLayout, line_layout, path_key
 from rtglint.asset.model import Asset
 from rtglint.model.document import (
     AnimationList,
@@ -34,6 +35,9 @@ from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.source import SourceText
 from rtglint.writing.document import Text, write_lines
 from rtglint.writing.layouts import layout_for
+
+if TYPE_CHECKING:
+    from rtglint.asset.layout import Laid
 
 Lines = dict[str, int]  # a section's keys -> the line (1-based) each is on in the source
 
@@ -229,6 +233,8 @@ class Recorder(Text):
         self.owner: int | None = None
         self.lines: Lines = {}
         self.interned: dict[LineLayout, LineLayout] = {}
+        self.next_line = 0  # the line after the last line found as written, and where it starts
+        self.next_start = 0
 
     def line(self, text: str, owner: Laid, key: str) -> None:
         blanks, self.blanks = self.blanks, 0
@@ -254,14 +260,21 @@ class Recorder(Text):
         if self.whole is None:
             return False
         first = where - blanks  # the first of the blank lines, or the line
-        start = self.whole.start_of(first)
-        wanted = self.newline * blanks + text + self.newline
-        if start is None or not self.text.startswith(wanted, start):
-            return False
-        if first > 1:
-            previous = self.text.rfind("\n", 0, start - 1) + 1
-            if not self.text[previous:start].strip(" \t\r\n"):
-                return False  # more blank lines than written
+        wanted = self.newline * blanks + text + self.newline if blanks else text + self.newline
+        if first == self.next_line:  # right after the line found last, which is not blank
+            start = self.next_start
+            if not self.text.startswith(wanted, start):
+                return False
+        else:
+            found = self.whole.start_of(first)
+            if found is None or not self.text.startswith(wanted, found):
+                return False
+            start = found
+            if first > 1:
+                previous = self.text.rfind("\n", 0, start - 1) + 1
+                if not self.text[previous:start].strip(" \t\r\n"):
+                    return False  # more blank lines than written
+        self.next_line, self.next_start = where + 1, start + len(wanted)
         return True
 
     def _line_text(self, line: int) -> str:
