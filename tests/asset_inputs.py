@@ -7,6 +7,7 @@ from __future__ import annotations
 import sys
 import tomllib
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
@@ -26,14 +27,19 @@ def corpus_files() -> list[Path]:
     return sorted(CORPUS.glob("*.rtg"))
 
 
-def bench_files(folder: Path, polygons: int = 300) -> list[Path]:
-    """Files of every dialect from bench/generate.py (and the rtg18 .bin beside its file)."""
+def generator() -> ModuleType:
+    """bench/generate.py, the generator of valid files of every dialect."""
     sys.path.insert(0, str(BENCH))
     try:
         import generate
     finally:
         sys.path.remove(str(BENCH))
-    return [p for p in generate.generate(folder, [polygons]) if p.suffix != ".bin"]
+    return generate
+
+
+def bench_files(folder: Path, polygons: int = 300) -> list[Path]:
+    """Files of every dialect from bench/generate.py (and the rtg18 .bin beside its file)."""
+    return [p for p in generator().generate(folder, [polygons]) if p.suffix != ".bin"]
 
 
 def clean_fixtures() -> list[tuple[str, str, bytes, str | None, str | None]]:

@@ -23,7 +23,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from asset_inputs import CLEAN_EXAMPLES, EXAMPLES, ROOT, bench_files, clean_fixtures, corpus_files
+from asset_inputs import (
+    CLEAN_EXAMPLES,
+    EXAMPLES,
+    ROOT,
+    bench_files,
+    clean_fixtures,
+    corpus_files,
+    generator,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -349,6 +357,24 @@ def test_every_kind_of_section_keeps_its_lines() -> None:
         kept = sum(len(section.layout or {}) for section in asset.sections())
         assert kept >= len(starts), name
         assert differences(asset, rtglint.loads(original, strict=False)) == [], name
+
+
+def test_a_big_file_keeps_its_layout_too(tmp_path: Path) -> None:
+    """From 1 MiB on, a file is read with its big lists left out of the text (the NORMAL
+    list here: 720 KB): the lines after them are read from the file itself."""
+    text = generator().maya(6000)
+    text = (text.replace("\r\nNORMAL\r\n", "\r\n\r\n\tNORMAL\r\n")
+            .replace("\r\nTEXCOORD\r\n", "\r\n  TEXCOORD \r\n")
+            .replace("\r\nOBJECT_END\r\n", "\r\n OBJECT_END\r\n")
+            .replace("USES_MATERIAL 0 lambert1", "USES_MATERIAL\t0  lambert1"))
+    data = text.encode("latin-1") + b" \r\n"
+    assert len(data) > 1 << 20
+    path = tmp_path / "big.rtg"
+    path.write_bytes(data)
+    asset = rtglint.load(path)
+    assert sorted(asset.objects[0].layout) == ["NORMAL", "OBJECT_END", "TEXCOORD", "USES_MATERIAL"]
+    assert asset.layout == {"END_OF_FILE": LineLayout(leading=("", " "))}
+    assert _written(asset) == data
 
 
 def _row_lines(lines: list[bytes]) -> set[int]:
