@@ -471,10 +471,12 @@ def test_lines_read_forward_are_the_source_lines() -> None:
     from rtglint.writing.trivia import TextLines
 
     rng = np.random.default_rng(5)
-    for text in ("", "a", "a\n", "a\r\n\r\nb", "\n\n", "x\n" * 3000 + "y  \r\nz"):
+    rows = "".join(f"  {k} {k * 0.5:.6f} {'x' * (k % 7)}\r\n" for k in range(30000))  # 700 KB
+    for text in ("", "a", "a\n", "a\r\n\r\nb", "\n\n", "x\n" * 3000 + "y  \r\nz", rows, rows + "end"):
         source, lines = SourceText(text), TextLines(text)
         count = source.line_count
-        asked = [int(k) for k in rng.integers(1, count + 3, 300)] + list(range(1, count + 2))
+        asked = [int(k) for k in rng.integers(1, count + 3, 300)] + list(range(1, min(count, 4000) + 2))
+        asked += [int(k) for k in np.sort(rng.integers(1, count + 3, 300))]  # forward, far apart
         for line in asked:
             assert lines.line_text(line) == source.line_text(line), (text[:20], line)
 

@@ -144,15 +144,17 @@ def source_lines(source: object) -> Lines:
 
 NEAR = 64  # lines further ahead than this are skipped by counting line ends a chunk at a time
 CHUNK = 1 << 16
+NARROW = 1 << 12  # the stretch of a chunk whose line ends are listed to find one of them
 BACK = 4096  # lines further back than this are found again from the top
 
 
 class TextLines:
     """The lines of a text that holds every line of its file, asked for near one another
     (as the writer's lines come, in the file's order): the start of the line last found is
-    kept, and the next is found from there, by line ends counted with numpy a chunk at a
-    time over a long stretch of rows (a few hundred microseconds for 20 MB), by a search
-    for each over a short one."""
+    kept, and the next is found from there: over a long stretch of rows, by line ends
+    counted with numpy a chunk at a time (the chunk that holds the line halved by counting
+    until a few KB are left; about a millisecond for 20 MB), over a short one by a search
+    for each."""
 
     def __init__(self, text: str) -> None:
         self.text = text
@@ -187,8 +189,17 @@ class TextLines:
                     return None
                 ends = np.frombuffer(chunk.encode("latin-1"), dtype=np.uint8) == 10
                 count = int(np.count_nonzero(ends))
-                if count >= ahead:
-                    start += int(np.flatnonzero(ends)[ahead - 1]) + 1
+                if count >= ahead:  # halved down to a few KB by counting, then found
+                    low, high = 0, len(ends)
+                    while high - low > NARROW:
+                        middle = (low + high) // 2
+                        left = int(np.count_nonzero(ends[low:middle]))
+                        if left >= ahead:
+                            high = middle
+                        else:
+                            ahead -= left
+                            low = middle
+                    start += low + int(np.flatnonzero(ends[low:high])[ahead - 1]) + 1
                     break
                 ahead -= count
                 start += len(chunk)
