@@ -9,6 +9,11 @@ written from the content (``OUTPUT_VERT_NORMS`` on when an object has normals); 
 info level and ``TEXTURE_MODE`` likewise when the asset has none. Small sections are
 lines of Python text; row lists and polygons come in chunks from :mod:`rtglint.writing.rows`.
 The text goes to ``write`` a chunk at a time (a few hundred KiB), never as one string.
+
+Each keyword line goes to the sink (:class:`Text`) with the section it belongs to and its
+key there, so that the sink lays it out as the section's layout trivia say
+(:mod:`rtglint.asset.layout`), and so that :mod:`rtglint.writing.trivia` can hold the same
+lines against a file just read to find those trivia.
 """
 
 from __future__ import annotations
