@@ -48,8 +48,9 @@ def write_command(
     canonical: Annotated[bool, typer.Option("--canonical", help="Write the layout's own white space, not "
                                             "the indents and blank lines the input was read with.")] = False,
 ) -> None:
-    """Write a dump or a file as an RTG file in a dialect's canonical layout (an rtg18
-    texture table's .bin beside it)."""
+    """Write a dump or a file as an RTG file in a dialect's canonical layout, with the white
+    space its lines were read with unless --canonical (an rtg18 texture table's .bin beside
+    it)."""
     from rtglint.api.dump import load_dump
     from rtglint.api.load import load, loads
     from rtglint.api.write import write
