@@ -26,7 +26,15 @@ What is kept is white space only, so it never changes what a reader reads. Not k
 profile's layout is written): the rows of the VERTEX, COLOR, NORMAL and TEXCOORD lists and
 the POLYGON lines (their indents, gaps, trailing spaces and the blank lines among them),
 AnimRTG stream lines, how a number is spelled (``0.1`` is written ``0.100000`` in Maya's
-layout) and mixed line ends (the asset has one ``newline``).
+layout), mixed line ends (the asset has one ``newline``) and a last line without a line end.
+
+An edit keeps what still applies: a line keeps its layout as long as the writer writes it,
+whatever its values become (its blank lines, indent and trailing white space always, its
+gaps while it has as many words); a line the file did not have (in a section made in
+Python, or a texture path set) is laid out as the profile lays it out, and a line no
+longer written takes its layout with it. A layout is applied only where the asset is
+written in its own dialect and profile, and not with ``write(..., layout=False)``. It is
+found when a file is loaded (:func:`rtglint.writing.trivia.read_layout`).
 """
 
 from __future__ import annotations
