@@ -246,6 +246,7 @@ class Recorder(Text):
         self.interned: dict[LineLayout, LineLayout] = {}
         self.next_line = 0  # the line after the last line found as written, and where it starts
         self.next_start = 0
+        self.known = 0  # the last keyword line read: not blank
 
     def line(self, text: str, owner: Laid, key: str) -> None:
         blanks, self.blanks = self.blanks, 0
@@ -254,6 +255,7 @@ class Recorder(Text):
             return
         read = self._line_text(where)
         leading = self._blank_lines_before(where)
+        self.known = where
         self._keep(owner, key, line_layout(read, text, leading, blanks))
 
     def chunks(self, chunks: Iterable[bytes]) -> None:
@@ -286,6 +288,7 @@ class Recorder(Text):
                 if not self.text[previous:start].strip(" \t\r\n"):
                     return False  # more blank lines than written
         self.next_line, self.next_start = where + 1, start + len(wanted)
+        self.known = where
         return True
 
     def _line_text(self, line: int) -> str:
@@ -307,10 +310,12 @@ class Recorder(Text):
         return self.lines
 
     def _blank_lines_before(self, line: int) -> tuple[str, ...]:
-        """The blank lines right before ``line``, each as its white space."""
+        """The blank lines right before ``line``, each as its white space (none are read
+        before the last keyword line read, which is not blank)."""
         found: list[str] = []
         k = line - 1
-        while k >= 1:
+        stop = self.known if self.known < line else 0
+        while k > stop:
             text = self._line_text(k)
             if text.strip(" \t"):
                 break
