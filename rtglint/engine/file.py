@@ -12,7 +12,6 @@ import hashlib
 import os
 import stat
 from collections.abc import Iterable, Iterator, Sequence
-from contextlib import closing
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -25,7 +24,6 @@ from rtglint.reading.findings import Finding, Issue
 from rtglint.reading.source import Buffer, SourceText, Span, read_range
 from rtglint.results.diagnostics import Diagnostic, FileResult
 from rtglint.rules.registry import Resources, Rule, RuleContext, checks_for, get
-from rtglint.support import forking
 from rtglint.support.gc_pause import collector_paused
 from rtglint.support.records import record
 
@@ -150,9 +148,9 @@ def _lint_bytes(
         diagnostics.extend(_stamp_issue(issue, options) for issue in document.issues)
         context = RuleContext(dialect=dialect, profile=profile, resources=resources)
         rules = [rule for rule in checks_for(dialect) if options.selection.enabled(rule)]
-        for rule, found in _checked(rules, document, context, shared=len(data) >= SHARE_RULES_AT):
+        for rule in rules:
             try:
-                for finding in found if found is not None else _check(rule, document, context):
+                for finding in _check(rule, document, context):
                     diagnostics.append(stamp(rule, finding, options))
             except Exception as error:  # a bug in one rule must not hide the others
                 diagnostics.append(_internal_error(f"rule {rule.code} ({rule.name})", error, options))
@@ -167,44 +165,9 @@ def _lint_bytes(
         return _result(path, dialect, profile, diagnostics, options), None
 
 
-SHARE_RULES_AT = 1 << 22  # the rules over a file of 4 MiB or more run in two processes
-
-
 def _check(rule: Rule, document: Document, context: RuleContext) -> Iterator[Finding]:
     assert rule.check is not None
     return rule.check(document, context)
-
-
-def _checked(rules: Sequence[Rule], document: Document, context: RuleContext, *, shared: bool
-             ) -> Iterator[tuple[Rule, list[Finding] | None]]:
-    """Each rule with its findings (None: run it here, as the iteration reaches it). For a
-    big file the rules are shared out with a forked child (:func:`rtglint.support.forking.share`):
-    it runs rules from the end of the list and sends their findings back; a rule that fails
-    there (or every rule, where no child can be had) is run here, where its error is
-    reported."""
-    if not shared or len(rules) < 2:
-        for rule in rules:
-            yield rule, None
-        return
-    order = _balanced(rules)
-    with closing(forking.share(len(order), lambda k: list(_check(order[k], document, context)))) as found:
-        for k, findings in found:
-            yield order[k], findings
-
-
-# The rules that cost the most on a big file, costliest first (measured on the 1M-polygon
-# Maya file: RTG601 sorts every polygon's indices, RTG603 measures every normal, ...).
-_COSTLY = ("RTG601", "RTG603", "RTG605", "RTG604", "RTG208", "RTG301", "RTG405", "RTG302", "RTG303")
-
-
-def _balanced(rules: Sequence[Rule]) -> list[Rule]:
-    """The rules in the order two processes share them best, one from each end: the costly
-    ones at the two ends, taken first, alternately, and the cheap ones in the middle, where
-    the two meet (the report is sorted afterwards: the order changes nothing in it)."""
-    rank = {code: k for k, code in enumerate(_COSTLY)}
-    costly = sorted((rule for rule in rules if rule.code in rank), key=lambda rule: rank[rule.code])
-    cheap = [rule for rule in rules if rule.code not in rank]
-    return costly[0::2] + cheap + costly[1::2][::-1]
 
 
 def _stamp_issue(issue: Issue, options: LintOptions) -> Diagnostic:

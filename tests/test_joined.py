@@ -1,15 +1,18 @@
-"""Rules over batches of objects (``rtglint/model/batches.py``) report what they report
-object by object.
+"""Rules over the joined tables of many objects (``rtglint/model/joined.py``) report what
+they report object by object.
 
 Every input is linted twice: as rtglint lints it (small lists decoded together, per-row
-rules over joined batches) and with every object on its own (no list decoded with another,
-every object a batch of its own). The diagnostics must be the same, field by field. Inputs:
+rules over joined tables) and with every object on its own (no list decoded with another,
+every object a joined table of its own). The diagnostics must be the same, field by field. Inputs:
 files of many objects with a defect of every per-row rule spread over them, the examples,
 the corpus, and the fuzzing campaign's mutations.
 """
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pytest
 from equivalence import GROUPS, check_group
 from hypothesis import given
@@ -17,7 +20,9 @@ from test_fuzz_properties import DIALECTS, campaign, mutated_documents
 
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import lint_bytes
-from rtglint.model import joined as batches
+from rtglint.model import joined
+from rtglint.model.document import Document, RowCut
+from rtglint.model.rows import PolygonList, RowTable
 from rtglint.parse import builder as document
 from rtglint.reading.dialect import Dialect
 
@@ -78,7 +83,7 @@ def assert_same_lint(data: bytes, dialect: Dialect | None = None) -> list[str]:
     together = _lint(data, dialect)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(document, "gatherable", lambda pieces: False)
-        patch.setattr(batches, "ALONE_ROWS", 1)
+        patch.setattr(joined, "ALONE_ROWS", 1)
         alone = _lint(data, dialect)
     assert together == alone
     return together
@@ -94,17 +99,50 @@ def test_many_objects_with_defects(counters):
         assert {"RTG405", "RTG307"} <= codes, codes
 
 
-def test_the_joined_tables_are_the_batches():
-    """The fast path is taken: the builder's joined tables are what the rules check."""
+def _built(data: bytes) -> Document:
     from rtglint.parse.builder import parse_document
     from rtglint.reading.decode import decode
 
-    source = decode(many_objects(False), "x.rtg").source
+    source = decode(data, "x.rtg").source
     assert source is not None
-    doc = parse_document(source, Dialect.RTG20, None)
-    vertex = batches.row_batches(doc, "vertex")
+    return parse_document(source, Dialect.RTG20, None)
+
+
+def test_the_builders_joined_tables_are_the_rules_joined_tables():
+    """The fast path is taken: the builder's joined tables are what the rules check."""
+    doc = _built(many_objects(False))
+    vertex = joined.joined_rows(doc, "vertex")
+    together = doc.decoded_together["vertex"]
+    assert all(made is built for made, built in zip(vertex, together, strict=False)) and together
     assert len(vertex) < len(doc.objects) // 4  # the lists with bad rows are split off
-    assert sorted(o.index for b in vertex for o in b.objects) == [o.index for o in doc.objects]
+    assert sorted(o.index for table in vertex for o in table.objects) == [o.index for o in doc.objects]
+
+
+def test_what_the_checks_derive_is_made_once_into_named_fields():
+    doc = _built(many_objects(False))
+    derived = doc.derived
+    assert derived.joined_polygons is None and not derived.joined_rows and derived.skipped_lines is None
+    polygons = joined.joined_polygons(doc)
+    assert derived.joined_polygons is polygons and joined.joined_polygons(doc) is polygons
+    normal = joined.joined_rows(doc, "normal")
+    assert derived.joined_rows == {"normal": normal} and joined.joined_rows(doc, "normal") is normal
+    assert all(isinstance(table.rows, PolygonList) for table in polygons)
+    assert all(isinstance(table.rows, RowTable) for table in normal)
+
+
+def test_a_list_decoded_together_is_cut_out_once_and_its_section_does_not_change():
+    doc = _built(many_objects(False))
+    listed = next(obj.vertex for obj in doc.objects
+                  if obj.vertex is not None and isinstance(obj.vertex.table, RowCut))
+    cut = listed.table
+    assert isinstance(cut, RowCut) and cut._rows is None  # nothing cut while building
+    before = hash(listed)
+    rows = listed.rows
+    assert listed.rows is rows and listed.table is cut  # the cut is kept by the RowCut
+    assert hash(listed) == before and len(rows) == listed.count == len(cut)
+    assert np.array_equal(rows.values, cut.whole.values[cut.start:cut.stop], equal_nan=True)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        listed.table = rows  # type: ignore[misc]
 
 
 @pytest.mark.parametrize("group", GROUPS)
