@@ -23,7 +23,7 @@ from rtglint.engine.file import lint_bytes
 from rtglint.model import joined
 from rtglint.model.document import Document, RowCut
 from rtglint.model.rows import PolygonList, RowTable
-from rtglint.parse import builder as document
+from rtglint.parse.rows import routes
 from rtglint.reading.dialect import Dialect
 
 _GOOD = b"VERTEX\n0 0 0\n1 0 0\n0 1 0\nNORMAL\n0 0 1\n0 0 1\n0 0 1\nPOLYGON\n3 v 0 1 2 n 0 1 2\n"
@@ -82,7 +82,7 @@ def _lint(data: bytes, dialect: Dialect | None) -> list[str]:
 def assert_same_lint(data: bytes, dialect: Dialect | None = None) -> list[str]:
     together = _lint(data, dialect)
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(document, "gatherable", lambda pieces: False)
+        patch.setattr(routes, "gatherable", lambda pieces, source: False)
         patch.setattr(joined, "ALONE_ROWS", 1)
         alone = _lint(data, dialect)
     assert together == alone

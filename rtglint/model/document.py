@@ -184,7 +184,7 @@ class UsesMaterial:
 
 class RowCut(Generic[T]):
     """Rows ``start:stop`` of ``whole``, a table decoded together with other lists' rows
-    (:mod:`rtglint.parse.rows.small_lists`): a list's table until a rule asks for the list's
+    (:mod:`rtglint.parse.rows.gathered`): a list's table until a rule asks for the list's
     own, which :meth:`rows` cuts out (``whole.part``) then and keeps. Most rules check the
     joined table (:mod:`rtglint.model.joined`), so 10^5 small objects do not make 10^5 sets
     of array views. The kept cut is this object's only change; the list that holds it does
@@ -490,7 +490,7 @@ class Document:
     stream: Stream | None = None  # AnimRTG
     issues: tuple[Issue, ...] = ()  # found while reading and parsing (RTG0xx, RTG1xx)
     flag_map: dict[str, FlagLine] = field(default_factory=dict)
-    # per list kind, the tables the builder decoded in one go (rtglint.parse.rows.small_lists):
+    # per list kind, the tables the builder decoded in one go (rtglint.parse.rows.gathered):
     # joined tables as they are (rtglint.model.joined)
     decoded_together: dict[str, tuple[Joined[Any], ...]] = field(default_factory=dict, compare=False,
                                                                  repr=False)

@@ -1,9 +1,10 @@
 """Tokens of a bulk row block, found with numpy over the block's bytes.
 
-A bulk token (all the rows of one list) is scanned once: where its lines start, where its
-white-space-separated tokens start and end, which line each token is on. The decoders in
-:mod:`rtglint.parse.rows.numeric` use this to check the shape of every row and to convert all the
-numbers of a block in one call, without a Python loop over rows.
+A block of rows (a chunk of a list) is scanned once: where its lines start, where its
+white-space-separated tokens start and end, which line each token is on. The bulk decoders
+(:mod:`rtglint.parse.rows.vectors`, :mod:`rtglint.parse.rows.polygons`) use this to check
+the shape of every row and to convert all the numbers of a block in one call, without a
+Python loop over rows.
 """
 
 from __future__ import annotations
