@@ -142,13 +142,14 @@ def _make(doc: Document, attribute: str) -> Iterator[Batch[RowTable] | Batch[Pol
 
 
 def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Batch[RowTable] | Batch[PolygonList]:
+    if len(run) == 1:  # one object (every small file): its own table, no arrays to join
+        obj, table = run[0]
+        return Batch(table, (obj,), np.array([0, len(table)], dtype=np.int64))  # type: ignore[arg-type]
     objects = tuple(obj for obj, _ in run)
     sizes = np.fromiter((len(table) for _, table in run), dtype=np.int64, count=len(run))
     starts = np.zeros(len(run) + 1, dtype=np.int64)
     np.cumsum(sizes, out=starts[1:])
     tables = [table for _, table in run]
-    if len(tables) == 1:
-        return Batch(tables[0], objects, starts)  # type: ignore[arg-type]
     if isinstance(tables[0], PolygonList):
         return Batch(join_polygons(tables), objects, starts)  # type: ignore[arg-type]
     return Batch(join_rows(tables), objects, starts)  # type: ignore[arg-type]

@@ -531,7 +531,6 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
         if maya_variant != maya_habit:
             continue
         relation = f"lacks its {letter} group" if state.on else f"has an {letter} group"
-        fix = None if maya_variant else _flag_fix(doc, state)
         for batch in polygon_batches(doc):
             rows = batch.rows
             present = _group_presence(rows, letter)
@@ -541,7 +540,7 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
                               {"polygon": row, "relation": relation, "flag": name, "state": state.words,
                                "others": _others(rest, "polygon", "this object"), "object": _object_label(obj)},
                               pointer=pointer("objects", obj.index, "polygons", row), related=state.related(),
-                              fix=fix)
+                              fix=None if maya_variant else _flag_fix(doc, state))
 
 
 @rule(
@@ -619,7 +618,6 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
     if state.on is None:
         return
     relation = "lacks its index counter" if state.on else "has an index counter"
-    fix = _flag_fix(doc, state)
     for attribute, segment in _ROW_LISTS:
         for batch in row_batches(doc, attribute):
             table = batch.rows
@@ -630,7 +628,8 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
                               {"list": found.tag.text, "row": row, "where": f" of object {_object_label(obj)}",
                                "relation": relation, "state": state.words,
                                "others": _others(rest, "row", "this list")},
-                              pointer=pointer("objects", obj.index, segment, row), related=state.related(), fix=fix)
+                              pointer=pointer("objects", obj.index, segment, row), related=state.related(),
+                              fix=_flag_fix(doc, state))
     for polygon_batch in polygon_batches(doc):
         rows = polygon_batch.rows
         for obj, row, at, rest in polygon_batch.first_per_object(rows.valid & (rows.has_counter != state.on)):
@@ -638,7 +637,8 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
                           {"list": "POLYGON", "row": row, "where": f" of object {_object_label(obj)}",
                            "relation": relation, "state": state.words,
                            "others": _others(rest, "row", "this list")},
-                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related(), fix=fix)
+                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related(),
+                          fix=_flag_fix(doc, state))
     for table_section in doc.texture_tables:
         offending = [e for e in table_section.entries if (e.index is not None) != state.on]
         if offending:
@@ -647,7 +647,7 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
             yield Finding(doc.source.token_span(entry.span.line, 0),
                           {"list": "TEXTURE_TABLE", "row": row, "where": "", "relation": relation,
                            "state": state.words, "others": _others(len(offending) - 1, "row", "this list")},
-                          pointer=entry.pointer, related=state.related(), fix=fix)
+                          pointer=entry.pointer, related=state.related(), fix=_flag_fix(doc, state))
 
 
 # --- RTG406 ---------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -118,6 +118,7 @@ RULE_MODULES: tuple[str, ...] = (
 
 
 def _register(rule: Rule) -> None:
+    _CHECKS.clear()
     if rule.code in _RULES:
         raise ValueError(f"{rule.code} registered twice ({_RULES[rule.code].module}, {rule.module})")
     if rule.name in _BY_NAME:
@@ -231,7 +232,14 @@ def get(code_or_name: str) -> Rule | None:
     return found
 
 
-def checks_for(dialect: Dialect) -> Iterator[Rule]:
-    for item in all_rules():
-        if item.check is not None and item.applies_to(dialect):
-            yield item
+_CHECKS: dict[Dialect, tuple[Rule, ...]] = {}  # per dialect, once every rule is registered
+
+
+def checks_for(dialect: Dialect) -> tuple[Rule, ...]:
+    """The rules with a check that apply to ``dialect``, sorted by code (asked for once per
+    file: kept per dialect)."""
+    found = _CHECKS.get(dialect)
+    if found is None:
+        found = _CHECKS[dialect] = tuple(item for item in all_rules()
+                                         if item.check is not None and item.applies_to(dialect))
+    return found

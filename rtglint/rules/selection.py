@@ -42,6 +42,8 @@ class Selection:
     ignore: tuple[str, ...] = ()
 
     def enabled(self, rule: Rule) -> bool:
+        if not self.select and not self.ignore:
+            return True
         if self.select and not any(_matches(s, rule) for s in self.select):
             return False
         return not any(_matches(s, rule) for s in self.ignore)

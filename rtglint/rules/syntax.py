@@ -80,24 +80,30 @@ def duplicate_section(doc: Document, ctx: RuleContext) -> Iterator[Finding]:
     The first occurrence is given as related. (A list written twice inside one object is
     found by the parser and reported with the same code.)
     """
-    lines: list[tuple[str, Word, str]] = []
-    lines += [(f"the header line {h.tag.text}", h.tag, pointer("header", h.tag.text)) for h in doc.headers]
-    lines += [(f"the counter {c.tag.text}", c.tag, pointer("counters", c.tag.text)) for c in doc.counters]
-    lines += [(f"the flag {f.name.text}", f.name, pointer("flags", f.name.text)) for f in doc.flags]
-    lines += [(f"the selection {s.tag.text}", s.tag, pointer("selections", s.tag.text)) for s in doc.selections]
-    sections: list[tuple[str, Word, str]] = []
-    sections += [("MATERIAL_LIST", m.tag, m.pointer) for m in doc.material_lists]
-    sections += [("HIERARCHY_LIST", h.tag, h.pointer) for h in doc.hierarchy_lists]
-    sections += [("TEXTURE_TABLE", t.tag, t.pointer) for t in doc.texture_tables]
-    sections += [("ANIMATION_LIST", a.tag, a.pointer) for a in doc.animation_lists]
-    seen: dict[str, Word] = {}
-    for what, word, where in lines + sections:
-        first = seen.get(what)
+    # (kind, the word that names it, where a second one points): the pointer of a line is
+    # made only for a second occurrence
+    lines: list[tuple[str, Word, str | None]] = []
+    lines += [("header", h.tag, None) for h in doc.headers]
+    lines += [("counters", c.tag, None) for c in doc.counters]
+    lines += [("flags", f.name, None) for f in doc.flags]
+    lines += [("selections", s.tag, None) for s in doc.selections]
+    lines += [("MATERIAL_LIST", m.tag, m.pointer) for m in doc.material_lists]
+    lines += [("HIERARCHY_LIST", h.tag, h.pointer) for h in doc.hierarchy_lists]
+    lines += [("TEXTURE_TABLE", t.tag, t.pointer) for t in doc.texture_tables]
+    lines += [("ANIMATION_LIST", a.tag, a.pointer) for a in doc.animation_lists]
+    seen: dict[tuple[str, str], Word] = {}
+    for kind, word, where in lines:
+        key = (kind, word.text if where is None else "")
+        first = seen.get(key)
         if first is None:
-            seen[what] = word
+            seen[key] = word
             continue
-        yield Finding(word.span, {"what": what}, pointer=where,
+        what = kind if where is not None else f"the {_LINE_KINDS[kind]} {word.text}"
+        yield Finding(word.span, {"what": what}, pointer=where or pointer(kind, word.text),
                       related=(Related(first.span, "first occurrence"),))
+
+
+_LINE_KINDS = {"header": "header line", "counters": "counter", "flags": "flag", "selections": "selection"}
 
 
 engine_code(
