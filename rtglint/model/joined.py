@@ -54,12 +54,12 @@ class Batch(Generic[T]):
 
     def local_rows(self) -> np.ndarray:
         """For each batch row, its row in its object's list."""
-        sizes = np.diff(self.starts)
+        sizes = self.starts[1:] - self.starts[:-1]
         return np.arange(int(self.starts[-1]), dtype=np.int64) - np.repeat(self.starts[:-1], sizes)
 
     def per_row(self, values: Sequence[int]) -> np.ndarray:
         """One value per object (in ``objects`` order) spread to each of its batch rows."""
-        return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
+        return np.repeat(np.asarray(values, dtype=np.int64), self.starts[1:] - self.starts[:-1])
 
     def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
         """One value per object spread to each index of ``group`` (this batch's polygons'

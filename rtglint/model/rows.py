@@ -73,7 +73,8 @@ class IndexGroup:
     present: np.ndarray
 
     def lengths(self) -> np.ndarray:
-        return np.diff(self.start)
+        start = self.start
+        return start[1:] - start[:-1]  # np.diff's own arithmetic, without its checks
 
     def of(self, row: int) -> np.ndarray:
         return self.index[self.start[row] : self.start[row + 1]]

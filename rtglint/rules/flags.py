@@ -126,7 +126,7 @@ def _others(count: int, what: str, scope: str) -> str:
 
 def _first_and_rest(mask: np.ndarray) -> tuple[int, int] | None:
     """The first True row of ``mask`` and how many other rows are True."""
-    rows = np.flatnonzero(mask)
+    rows = mask.nonzero()[0]
     if rows.size == 0:
         return None
     return int(rows[0]), int(rows.size - 1)

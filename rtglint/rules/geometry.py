@@ -141,7 +141,7 @@ def _off_unit(values: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.nda
                 np.multiply(part[:, column], part[:, column], out=square[:rows])
                 total[:rows] += square[:rows]
             sums = total[:rows]
-            outside = np.flatnonzero((sums < _INSIDE[0]) | (sums > _INSIDE[1]))
+            outside = ((sums < _INSIDE[0]) | (sums > _INSIDE[1])).nonzero()[0]
             if not outside.size:
                 continue
             length = np.sqrt(sums[outside])

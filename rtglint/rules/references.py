@@ -40,7 +40,7 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
         if len(counts) == 1:  # one object: one comparison
             if counts[0] < 0:
                 continue
-            bad = np.flatnonzero(unsigned(index) >= counts[0])
+            bad = (unsigned(index) >= counts[0]).nonzero()[0]
         else:
             limit = batch.per_entry(group, counts)
             bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]

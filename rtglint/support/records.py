@@ -80,7 +80,7 @@ def _make(cls: T, *, frozen: bool, eq: bool) -> T:
     names = tuple(f.name for f in fields)
     values = _getter(names)
     methods: dict[str, Any] = {
-        "__init__": _init(fields, frozen),
+        "__init__": _init(made, fields, frozen),
         "__repr__": _repr(tuple(f.name for f in fields if f.repr)),
         "__reduce__": lambda self: (self.__class__, values(self)),
     }
@@ -110,12 +110,14 @@ def _getter(names: tuple[str, ...]) -> Callable[[Any], tuple[Any, ...]]:
     return lambda self: ()
 
 
-def _init(fields: tuple[dataclasses.Field[Any], ...], frozen: bool) -> Any:
-    """``__init__(self, <fields>)``, setting each field (through ``object.__setattr__`` when
-    frozen); a ``default_factory`` is called for each instance that is not given the field.
-    The names it uses besides the fields' are dunders no field has (``self`` is renamed
-    when a field is called that, as the standard decorator does)."""
-    space: dict[str, Any] = {"__record_set__": object.__setattr__, "__record_factory__": _FACTORY}
+def _init(cls: type, fields: tuple[dataclasses.Field[Any], ...], frozen: bool) -> Any:
+    """``__init__(self, <fields>)``, setting each field (when frozen, through the setter of
+    the field's slot, which the frozen ``__setattr__`` does not stand in front of: a third
+    less than ``object.__setattr__``, which looks the slot up by name each time); a
+    ``default_factory`` is called for each instance that is not given the field. The names
+    it uses besides the fields' are dunders no field has (``self`` is renamed when a field
+    is called that, as the standard decorator does)."""
+    space: dict[str, Any] = {"__record_factory__": _FACTORY}
     me = "__record_self__" if any(f.name == "self" for f in fields) else "self"
     params: list[str] = []
     body: list[str] = []
@@ -131,7 +133,8 @@ def _init(fields: tuple[dataclasses.Field[Any], ...], frozen: bool) -> Any:
         else:
             params.append(f.name)
         if frozen:
-            body.append(f"    __record_set__({me}, {f.name!r}, {value})")
+            space[f"__record_set{index}__"] = getattr(cls, f.name).__set__  # the slot's setter
+            body.append(f"    __record_set{index}__({me}, {value})")
         else:
             body.append(f"    {me}.{f.name} = {value}")
     source = f"def __init__({', '.join([me, *params])}):\n" + ("\n".join(body) or "    pass") + "\n"
