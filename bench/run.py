@@ -15,8 +15,10 @@ start-up), start-up (``rtglint check --format concise`` on a 5 KB file against
 the whole ``rtglint write``, side by side), the export (the lint and ``rtglint export -o
 OUT.glb``, side by side), where rtglint has them, batches (``--jobs``) and the cache, and an
 archive of real-size exports (copies of the corpus files: ``--jobs 1`` and ``2`` against the
-C reader run once per file, and the cost of one file in a batch by size class). The file and start-up runs pass
-``--no-cache`` (where the build has it), so that every round lints.
+C reader run once per file, and the cost of one file in a batch by size class, each in wall
+and in CPU time: on shared cores the CPU time is the figure other processes' load inflates
+least). The file and start-up runs pass ``--no-cache`` (where the build has it), so that
+every round lints.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ class Sample:
     wall: float
     rss_kb: int
     code: int
+    cpu: float = 0.0  # user + system seconds of the child and every child it waited for
 
 
 TIME = shutil.which("time") if Path("/usr/bin/time").exists() else None
@@ -59,9 +62,12 @@ WITH_BYTECODE = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYT
 def run_once(
     argv: Sequence[str], stdout: int | None = subprocess.DEVNULL, env: dict[str, str] | None = None
 ) -> Sample:
-    """Wall time and peak RSS of one run. The RSS comes from GNU time when present: a child's
-    ``ru_maxrss`` from ``wait4`` starts at the parent's RSS at fork on Linux. Python writes
-    bytecode, as an installed package does (:data:`WITH_BYTECODE`)."""
+    """Wall time, peak RSS and CPU time of one run. The RSS comes from GNU time when present:
+    a child's ``ru_maxrss`` from ``wait4`` starts at the parent's RSS at fork on Linux. The
+    CPU time (``wait4``'s user + system time, which counts the children the child waited
+    for) is what a busy machine inflates least: on shared cores the wall time of a run grows
+    with the other processes' load, its CPU time hardly. Python writes bytecode, as an
+    installed package does (:data:`WITH_BYTECODE`)."""
     command = list(argv)
     env = WITH_BYTECODE if env is None else env
     if TIME:
@@ -74,7 +80,7 @@ def run_once(
     assert process.stderr is not None
     err = process.stderr.read().decode(errors="replace").split()
     rss = int(err[-1]) if TIME and err and err[-1].isdigit() else int(usage.ru_maxrss)
-    return Sample(wall, rss, code)
+    return Sample(wall, rss, code, usage.ru_utime + usage.ru_stime)
 
 
 def rtglint_argv(*args: str) -> list[str]:
@@ -405,13 +411,25 @@ def archive(out: Path, copies: int = ARCHIVE_COPIES) -> Path | None:
     return folder
 
 
-def c_loop(reader: Path, files: Sequence[Path]) -> float:
-    """Wall time of the C reader run once per file, one process after the other, as a
-    pipeline script runs a reader (a shell loop)."""
+def c_loop(reader: Path, files: Sequence[Path]) -> Sample:
+    """The C reader run once per file, one process after the other, as a pipeline script
+    runs a reader (a shell loop): its wall and CPU time (the shell's and every reader's)."""
     script = 'for f in "$@"; do "$0" "$f" > /dev/null; done'
-    start = time.perf_counter()
-    subprocess.run(["sh", "-c", script, str(reader), *map(str, files)], check=True)
-    return time.perf_counter() - start
+    sample = run_once(["sh", "-c", script, str(reader), *map(str, files)])
+    assert sample.code == 0, "the C reader failed"
+    return sample
+
+
+def _in_batch(many: Sequence[Sample], one: Sequence[Sample], copies: int, kind: str) -> float:
+    """The ms of one more file in a batch of ``copies`` (``many``: runs over them all, ``one``:
+    over one of them), in ``kind`` (``wall`` or ``cpu``) time."""
+    over = statistics.median(getattr(s, kind) for s in many) - statistics.median(getattr(s, kind) for s in one)
+    return over / (copies - 1) * 1e3
+
+
+def _alone(loops: Sequence[Sample], copies: int, kind: str) -> float:
+    """The ms a file of the C reader run once per file (``loops``: the shell loops over the copies)."""
+    return statistics.median(getattr(s, kind) for s in loops) / copies * 1e3
 
 
 def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARCHIVE_COPIES) -> list[str]:
@@ -419,7 +437,10 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
     1,200 copies of the six corpus exports against the C reader run once per file, rounds
     alternating; then the cost of one file inside a batch by size class: per corpus file,
     (a run over its copies − a run over one copy) / (copies − 1), beside the C reader's
-    time per file in its own process."""
+    time per file in its own process. Each figure is given in wall time and in CPU time
+    (user + system): on a machine whose cores other processes share, the wall times grow
+    with their load and the CPU times hardly (``--jobs 2`` has no CPU ratio: it spends the
+    CPU time of two processes to save wall time)."""
     folder = archive(out, copies)
     if folder is None:
         return ["| archive | ../shared/corpus/maya is absent: skipped |"]
@@ -428,30 +449,33 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
     files = sorted(folder.rglob("*.rtg"))
     megabytes = sum(f.stat().st_size for f in files) / 1e6
     check = ["check", "--format", "concise", *_no_cache()]
-    walls: dict[str, list[float]] = {"jobs 1": [], "jobs 2": [], "C": []}
+    samples: dict[str, list[Sample]] = {"jobs 1": [], "jobs 2": [], "C": []}
     for _ in range(rounds):
-        walls["jobs 1"].append(run_once(rtglint_argv(*check, "--jobs", "1", str(folder))).wall)
-        walls["jobs 2"].append(run_once(rtglint_argv(*check, "--jobs", "2", str(folder))).wall)
-        walls["C"].append(c_loop(reader, files))
-    c = statistics.median(walls["C"])
-    rows = [f"| archive: {len(files)} files, {megabytes:.0f} MB | median s (min–max) | ÷ C loop |",
-            "|---|---|---|"]
+        samples["jobs 1"].append(run_once(rtglint_argv(*check, "--jobs", "1", str(folder))))
+        samples["jobs 2"].append(run_once(rtglint_argv(*check, "--jobs", "2", str(folder))))
+        samples["C"].append(c_loop(reader, files))
+    c_wall = statistics.median(s.wall for s in samples["C"])
+    c_cpu = statistics.median(s.cpu for s in samples["C"])
+    rows = [f"| archive: {len(files)} files, {megabytes:.0f} MB | median s (min–max) | ÷ C loop "
+            "| CPU s | CPU ÷ C loop |", "|---|---|---|---|---|"]
     for name, label in (("jobs 1", "rtglint --jobs 1 (target ≤ 1.5, stretch 1.0)"),
                         ("jobs 2", "rtglint --jobs 2"), ("C", "C reader, once per file")):
-        m, lo, hi = median_range(walls[name])
-        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {m / c:.2f} |")
+        m, lo, hi = median_range([s.wall for s in samples[name]])
+        cpu = statistics.median(s.cpu for s in samples[name])
+        ratio = "–" if name == "jobs 2" else f"{cpu / c_cpu:.2f}"
+        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {m / c_wall:.2f} | {cpu:.2f} | {ratio} |")
     rows += ["", "| one file in a batch | KB | rtglint ms a file (target for the 2 KB file ≤ 1.5) | "
-             "C reader ms a file (own process) |", "|---|---|---|---|"]
+             "C reader ms a file (own process) | rtglint CPU ms | C reader CPU ms |", "|---|---|---|---|---|---|"]
     for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
-        copies = sorted(sub.glob("*.rtg"))
+        copied = sorted(sub.glob("*.rtg"))
         many, one, alone = [], [], []
         for _ in range(rounds):
-            many.append(run_once(rtglint_argv(*check, "--jobs", "1", str(sub))).wall)
-            one.append(run_once(rtglint_argv(*check, "--jobs", "1", str(copies[0]))).wall)
-            alone.append(c_loop(reader, copies) / len(copies))
-        per_file = (statistics.median(many) - statistics.median(one)) / (len(copies) - 1)
-        rows.append(f"| {sub.name}.rtg | {copies[0].stat().st_size / 1e3:.1f} | {per_file * 1e3:.2f} | "
-                    f"{statistics.median(alone) * 1e3:.2f} |")
+            many.append(run_once(rtglint_argv(*check, "--jobs", "1", str(sub))))
+            one.append(run_once(rtglint_argv(*check, "--jobs", "1", str(copied[0]))))
+            alone.append(c_loop(reader, copied))
+        n = len(copied)
+        rows.append(f"| {sub.name}.rtg | {copied[0].stat().st_size / 1e3:.1f} | {_in_batch(many, one, n, 'wall'):.2f} | "
+                    f"{_alone(alone, n, 'wall'):.2f} | {_in_batch(many, one, n, 'cpu'):.2f} | {_alone(alone, n, 'cpu'):.2f} |")
     return rows
 
 
