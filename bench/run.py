@@ -439,7 +439,7 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
     (a run over its copies − a run over one copy) / (copies − 1), beside the C reader's
     time per file in its own process. Each figure is given in wall time and in CPU time
     (user + system): on a machine whose cores other processes share, the wall times grow
-    with their load and the CPU times hardly (``--jobs 2`` has no CPU ratio: it spends the
+    with their load and the CPU times less (``--jobs 2`` has no CPU figure: it spends the
     CPU time of two processes to save wall time)."""
     folder = archive(out, copies)
     if folder is None:
@@ -462,8 +462,9 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
                         ("jobs 2", "rtglint --jobs 2"), ("C", "C reader, once per file")):
         m, lo, hi = median_range([s.wall for s in samples[name]])
         cpu = statistics.median(s.cpu for s in samples[name])
-        ratio = "–" if name == "jobs 2" else f"{cpu / c_cpu:.2f}"
-        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {m / c_wall:.2f} | {cpu:.2f} | {ratio} |")
+        # (the pool's workers are not the run's waited-for children: no CPU figure for --jobs 2)
+        spent = "– | –" if name == "jobs 2" else f"{cpu:.2f} | {cpu / c_cpu:.2f}"
+        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {m / c_wall:.2f} | {spent} |")
     rows += ["", "| one file in a batch | KB | rtglint ms a file (target for the 2 KB file ≤ 1.5) | "
              "C reader ms a file (own process) | rtglint CPU ms | C reader CPU ms |", "|---|---|---|---|---|---|"]
     for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
