@@ -2,8 +2,10 @@
 included) without a copy, and sends back what it made through a pipe, numpy arrays raw
 (pickle protocol 5, the buffers after the pickle, never inside it).
 
-Forking is only safe while this process runs no other thread (:func:`usable`): a lock
-another thread holds at the fork stays held for ever in the child.
+:func:`usable` alone decides whether a child may be forked, and every forked path asks it
+(the engine's rules, the reading pass, the row decoders): on Linux only, the platform these
+paths are tested on, and only while this process runs no other thread. Elsewhere, and
+whenever it says no, the work is done in this process, with the same result.
 """
 
 from __future__ import annotations
@@ -23,16 +25,19 @@ LOST = (EOFError, OSError, pickle.UnpicklingError, struct.error, KeyError, TypeE
 
 
 def usable() -> bool:
-    return hasattr(os, "fork") and threading.active_count() == 1
+    """Whether a child may be forked now. Only on Linux, where the forked paths are tested:
+    on macOS the system's libraries are not safe to use in a forked child (Python's own
+    :mod:`multiprocessing` stopped forking there) and Windows has no fork. Only while this
+    process runs no other thread: a lock another thread holds at the fork stays held for
+    ever in the child."""
+    return sys.platform.startswith("linux") and threading.active_count() == 1
 
 
 def start_child(parent: int) -> None:
     """What a forked child does first: end at once on Ctrl-C (quietly, SIGINT's default)
-    and, on Linux, be killed by the kernel when ``parent`` dies (PR_SET_PDEATHSIG), so that
-    a SIGTERM or SIGKILL of the parent leaves no child working on alone."""
+    and be killed by the kernel when ``parent`` dies (Linux's PR_SET_PDEATHSIG), so that a
+    SIGTERM or SIGKILL of the parent leaves no child working on alone."""
     signal.signal(signal.SIGINT, signal.SIG_DFL)
-    if not sys.platform.startswith("linux"):
-        return  # elsewhere the child's next write to the pipe fails instead
     try:
         import ctypes
 
@@ -81,7 +86,7 @@ class Arena:
     def view(self, at: int, size: int) -> memoryview:
         return memoryview(self.memory)[at : at + size]
 
-    def release(self, start: int, end: int) -> None:
+    def free_pages(self, start: int, end: int) -> None:
         """Give back the whole pages of ``[start, end)``: their memory is freed (not merely
         unmapped here), so what has been read and copied out no longer counts anywhere."""
         import mmap
@@ -282,18 +287,18 @@ class _Claims:
         return last
 
 
-def _run_there(there: Callable[[int], Any], k: int) -> Any:
+def _run_in_child(in_child: Callable[[int], Any], k: int) -> Any:
     """Item ``k`` done in the child; None (this process does it) if it fails."""
     try:
-        return there(k)
+        return in_child(k)
     except Exception:  # this process does the item itself (and reports what is wrong)
         return None
 
 
-def _child(claims: _Claims, there: Callable[[int], Any], out: BinaryIO, arena: Arena | None) -> None:
+def _child(claims: _Claims, in_child: Callable[[int], Any], out: BinaryIO, arena: Arena | None) -> None:
     done: list[list[bytes | memoryview]] = []  # each item encoded as it is done: its arrays
     while (k := claims.take(front=False)) is not None:  # go to the arena meanwhile
-        done.append(encode_value((k, _run_there(there, k)), arena))
+        done.append(encode_value((k, _run_in_child(in_child, k)), arena))
     for parts in reversed(done):
         write_parts(out, parts)
 
@@ -310,13 +315,13 @@ def _arena(size: int) -> Arena | None:
 ARENA_LIMIT = 1 << 30  # the most shared memory one share reserves (what does not fit is piped)
 
 
-def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient: bool = False
+def share(count: int, in_child: Callable[[int], Any], arena: int = 0, *, transient: bool = False
           ) -> Iterator[tuple[int, Any]]:
     """Items ``0 … count-1`` shared out with a forked child: in order of ``k``, (k, None)
     for each item this process must do itself (as the iteration reaches it), and (k, the
-    value ``there(k)`` returned in the child) for the others. The child takes items from
+    value ``in_child(k)`` returned in the child) for the others. The child takes items from
     the back and keeps its values until the two meet, then sends them; an item it failed
-    (``there`` raised or returned None), or all the rest if it dies, comes as (k, None).
+    (``in_child`` raised or returned None), or all the rest if it dies, comes as (k, None).
     Close the iterator when done (``with contextlib.closing``): that reaps the child, or
     kills it if it is still running. Where :func:`usable` says no, every item comes as
     (k, None). ``arena``: the bytes of shared memory to reserve for the child's arrays
@@ -335,7 +340,7 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient:
             pass
         else:
             memory = _arena(arena)
-            started = _fork(lambda out: _child(claims, there, out, memory))
+            started = _fork(lambda out: _child(claims, in_child, out, memory))
     if started is None:  # no second process: all here
         yield from ((k, None) for k in range(count))
         return
@@ -370,7 +375,7 @@ def share(count: int, there: Callable[[int], Any], arena: int = 0, *, transient:
                         if transient and memory is not None and extent is not None:
                             held.append(extent)
                             if len(held) > 2:
-                                memory.release(*held.pop(0))
+                                memory.free_pages(*held.pop(0))
                 yield k, value
     finally:
         if not reaped:
