@@ -35,7 +35,7 @@ def _install(monkeypatch: pytest.MonkeyPatch, code: str, check: object) -> None:
     rules = registry.all_rules() + [fake]
     monkeypatch.setattr(registry, "all_rules", lambda: rules)
     monkeypatch.setattr("rtglint.engine.file.checks_for",
-                        lambda dialect: (r for r in rules if r.check is not None and r.applies_to(dialect)))
+                        lambda dialect: tuple(r for r in rules if r.check is not None and r.applies_to(dialect)))
 
 
 def test_a_bug_in_a_rule_is_rtg900_and_other_rules_still_run(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -14,7 +14,6 @@ import stat
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import closing
 from dataclasses import replace
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from rtglint.config.options import STDIN_PATH, LintOptions
@@ -149,7 +148,7 @@ def _lint_bytes(
                     else parse_document(source, dialect, profile))
         diagnostics.extend(_stamp_issue(issue, options) for issue in document.issues)
         context = RuleContext(dialect=dialect, profile=profile, resources=resources)
-        rules = [rule for rule in checks_for(dialect) if options.selection.enabled(rule)]
+        rules = options.selection.enabled_rules(checks_for(dialect))
         for rule, found in _rule_findings(rules, document, context, share_out=len(data) >= SHARE_RULES_AT):
             try:
                 for finding in found if found is not None else _check(rule, document, context):
@@ -304,10 +303,10 @@ def lint_file(path: str, options: LintOptions, *, keep: bool = False) -> Linted:
     if isinstance(content, FileResult):
         return Linted(content)
     if not keep:
-        return Linted(lint_bytes(content, path, options, FolderResources(Path(path).parent)))
+        return Linted(lint_bytes(content, path, options, FolderResources(_folder_of(path))))
     from rtglint.reading.companions import ConsultedResources
 
-    resources = ConsultedResources(Path(path).parent)
+    resources = ConsultedResources(_folder_of(path))
     result = lint_bytes(content, path, options, resources)
     if any(d.code == "RTG900" for d in result.diagnostics):
         return Linted(result)
@@ -326,6 +325,12 @@ def read_stdin() -> bytes:
     if not _stdin or _stdin[0][0] is not stream:
         _stdin[:] = [(stream, stream.buffer.read())]
     return _stdin[0][1]
+
+
+def _folder_of(path: str) -> str:
+    """The folder of the file at ``path``, whose companion files the rules may ask about (as
+    ``Path(path).parent`` names it, without making two paths for every file)."""
+    return os.path.dirname(path) or "."
 
 
 def read_input(path: str, options: LintOptions) -> Buffer | FileResult:
@@ -347,7 +352,7 @@ def lint_file_document(path: str, options: LintOptions) -> tuple[FileResult, Doc
     content = read_input(path, options)
     if isinstance(content, FileResult):
         return content, None
-    return lint_document(content, path, options, FolderResources(Path(path).parent))
+    return lint_document(content, path, options, FolderResources(_folder_of(path)))
 
 
 def internal_error(path: str, where: str, reason: str, options: LintOptions) -> FileResult:

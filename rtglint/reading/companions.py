@@ -82,7 +82,7 @@ class FolderResources:
     """Companion files beside one asset."""
 
     def __init__(self, folder: str | os.PathLike[str]) -> None:
-        self.folder = Path(folder)
+        self.folder = os.fspath(folder)  # (not a Path: made for every file linted, and only realpath reads it)
         self._bins: dict[tuple[str, int], BinInfo] = {}
         self._textures: dict[str, bool | None] = {}
 
@@ -299,7 +299,7 @@ def still_answered(folder: str | os.PathLike[str], consulted: Consulted) -> bool
     """Whether every question of ``consulted`` gets the same answer today."""
     if not consulted:
         return True
-    resources = FolderResources(Path(folder))
+    resources = FolderResources(folder)
     for question in consulted:
         if question[0] == "bin" and len(question) == 4:
             _, name, header_bytes, answer = question

@@ -38,8 +38,16 @@ _FIRST_WORD = re.compile(r"\S")
 
 def _preamble(text: str) -> str:
     """The part of the file before its first object: headers, counters and flags live there."""
-    match = _OBJECT_START.search(text, 0, min(len(text), 1 << 20))
-    return text[: match.start()] if match else text[: 1 << 20]
+    limit = min(len(text), 1 << 20)
+    # the first OBJECT_START line: found by the word, then matched at its line's start (a
+    # search of the multi-line pattern tries it at every character of the preamble)
+    at = text.find("OBJECT_START", 0, limit)
+    while at >= 0:
+        line_start = text.rfind("\n", 0, at) + 1
+        if _OBJECT_START.match(text, line_start, limit):
+            return text[:line_start]
+        at = text.find("OBJECT_START", at + 1, limit)
+    return text[:limit]
 
 
 def sniff_dialect(text: str) -> Dialect | None:

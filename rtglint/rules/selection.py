@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 from rtglint.rules.registry import Rule, all_rules, get
 from rtglint.support.records import record
@@ -47,6 +47,13 @@ class Selection:
         if self.select and not any(_matches(s, rule) for s in self.select):
             return False
         return not any(_matches(s, rule) for s in self.ignore)
+
+    def enabled_rules(self, rules: Sequence[Rule]) -> Sequence[Rule]:
+        """The rules of ``rules`` this selection enables, in their order (``rules`` itself
+        when it selects everything: asked once per file)."""
+        if not self.select and not self.ignore:
+            return rules
+        return [rule for rule in rules if self.enabled(rule)]
 
     def enabled_code(self, code: str) -> bool:
         rule = get(code)
