@@ -461,12 +461,15 @@ class Derived:
     as the rules run. (A plain slotted class, not a record: one fewer class to make at
     start-up, and nothing compares or prints it.)"""
 
-    __slots__ = ("joined_rows", "joined_polygons", "content_verdicts", "skipped_lines")
+    __slots__ = ("joined_rows", "joined_polygons", "flag_states", "content_verdicts", "skipped_lines")
 
     def __init__(self) -> None:
         # rtglint.model.joined.joined_rows: per list kind (vertex, color, normal, texcoord)
         self.joined_rows: dict[str, tuple[Joined[RowTable], ...]] = {}
         self.joined_polygons: tuple[Joined[PolygonList], ...] | None = None  # joined.joined_polygons
+        # rtglint.rules.flags.flag_state: per flag name, what its line says (asked some twenty
+        # times a file by the flag rules)
+        self.flag_states: dict[str, Any] = {}
         # rtglint.rules.flags.content_says: per flag name, what the whole file's content says
         self.content_verdicts: dict[str, bool | None] = {}
         self.skipped_lines: list[int] | None = None  # rtglint.rules.counts.undisturbed: sorted

@@ -98,13 +98,24 @@ class FlagState:
 
 
 def flag_state(doc: Document, name: str) -> FlagState:
+    states = doc.derived.flag_states
+    state: FlagState | None = states.get(name)
+    if state is None:
+        state = states[name] = _flag_state(doc, name)
+    return state
+
+
+_VALUES = {"on": True, "off": False}
+
+
+def _flag_state(doc: Document, name: str) -> FlagState:
     line = doc.flag(name)
     if line is None:
         # rtg18's OUTPUT_VERT_COLORS is new in v1.8: files before it lack the line (= off).
         off = name == VERT_COLORS and doc.dialect is Dialect.RTG18
         return FlagState(name, False if off else None, None)
     value = line.value.text if line.value is not None else None
-    return FlagState(name, {"on": True, "off": False}.get(value or ""), line)
+    return FlagState(name, _VALUES.get(value or ""), line)
 
 
 def _flag_span(line: FlagLine) -> Span:

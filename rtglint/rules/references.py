@@ -45,6 +45,8 @@ def _index_out_of_range(doc: Document, letter: str, tag: str, attribute: str) ->
         else:
             limit = joined.per_entry(group, counts)
             bad = ((limit >= 0) & ((index < 0) | (index >= limit))).nonzero()[0]
+        if bad.size == 0:  # (every index in range: nothing to place)
+            continue
         owners = np.searchsorted(group.start, bad, side="right") - 1  # the polygon of each
         keep = polygons.valid[owners]
         bad, owners = bad[keep], owners[keep]
