@@ -293,6 +293,25 @@ class SourceText:
                 return Span(line, match.start() + 1, line, match.end() + 1)
         return self.line_span(line)
 
+    def tokens_span(self, line: int, first: int, last: int) -> Span:
+        """From the ``first`` to the ``last`` whitespace-separated token of ``line`` (0-based,
+        inclusive; either the whole line where the line has fewer tokens, as
+        :meth:`token_span` finds each), the line read once."""
+        text = self.line_text(line)
+        found: dict[int, tuple[int, int]] = {}
+        for k, match in enumerate(_TOKEN.finditer(text)):
+            if k == first or k == last:
+                found[k] = match.span()
+                if len(found) == 2 or first == last:
+                    break
+        if first not in found or last not in found:
+            whole = self.line_span(line)
+            a = found.get(first, (whole.column - 1, whole.end_column - 1))
+            b = found.get(last, (whole.column - 1, whole.end_column - 1))
+        else:
+            a, b = found[first], found[last]
+        return Span(line, min(a[0], b[0]) + 1, line, max(a[1], b[1]) + 1)
+
     def token_at(self, line: int, column: int) -> tuple[int, Span] | None:
         """The index (0-based, as :meth:`token_span` counts) and span of the token of ``line``
         that holds byte ``column`` (1-based; a column just after a token counts as in it),

@@ -38,16 +38,14 @@ _AXES = "xyz"
 # --- helpers ------------------------------------------------------------------------------------
 def _tokens_span(doc: Document, line: int, first: int, last: int) -> Span:
     """From the ``first`` to the ``last`` whitespace token of ``line`` (0-based, inclusive)."""
-    start = doc.source.token_span(line, first)
-    end = doc.source.token_span(line, last)
-    return Span(line, min(start.column, end.column), line, max(start.end_column, end.end_column))
+    return doc.source.tokens_span(line, first, last)
 
 
 def _row_values_span(doc: Document, rows: RowTable, row: int) -> Span:
     """A numeric row from its first value token to its last (the counter left out)."""
     width = max(int(rows.widths[row]), 1)
-    line = int(rows.lines[row])
-    return _tokens_span(doc, line, rows.value_token(row, 0), rows.value_token(row, width - 1))
+    first = rows.value_token(row, 0)
+    return _tokens_span(doc, int(rows.lines[row]), first, first + width - 1)
 
 
 def _polygon_tail_span(doc: Document, polygons: PolygonList, row: int, letter: str) -> Span:
