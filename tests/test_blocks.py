@@ -1,7 +1,8 @@
-"""Objects read whole (``rtglint/parse/whole_objects.py``) give exactly the document of the grammar.
+"""Objects and sections read whole (``rtglint/parse/whole_objects.py``) give exactly the document of the grammar.
 
 Every input is parsed twice: as rtglint parses it (objects of the common shape read in one
-OBJECT_BLOCK token) and token by token through the LALR parser. The documents must be the
+OBJECT_BLOCK token, the preamble, material lists and hierarchy lists in one token each) and
+token by token through the LALR parser. The documents must be the
 same field by field (every word with its span, every array with its dtype and values), the
 trees around the objects the same, and the issues the same. Inputs: the examples, the real corpus (when ``../shared`` is there), every
 rule fixture, generated files of every dialect and the fuzzing campaign's mutations.
@@ -23,7 +24,7 @@ from rtglint.parse import builder as document
 from rtglint.parse import recovery
 from rtglint.parse.grammars import parser
 from rtglint.parse.lark_hooks import ReadToken
-from rtglint.parse.whole_objects import BLOCK
+from rtglint.parse.whole_objects import BLOCK, SECTION_BLOCKS, SectionText
 from rtglint.reading.decode import decode
 from rtglint.reading.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.reading.source import SourceText
@@ -60,12 +61,17 @@ def same_document(a: object, b: object, where: str = "document") -> None:
         assert a == b, f"{where}: {a!r} != {b!r}"
 
 
+_SECTIONS = ("preamble", "material_list", "hierarchy_list")
+
+
 def _outline(node: object) -> object:
-    """The tree around the objects: rule names, tokens with their places, and "object" for
-    each run of objects."""
+    """The tree around the objects: rule names, tokens with their places, "object" for each
+    run of objects and the rule of each section that may be read whole."""
     if isinstance(node, Tree):
         if str(node.data) == "object_section":
             return "object"
+        if str(node.data) in _SECTIONS:
+            return ("section", str(node.data))
         children: list[object] = []
         for child in node.children:  # a run of objects is one token when read whole
             shape = _outline(child)
@@ -75,6 +81,8 @@ def _outline(node: object) -> object:
     assert isinstance(node, Token)
     if node.type == BLOCK:
         return "object"
+    if node.type in SECTION_BLOCKS:
+        return ("section", node.read.kind)  # type: ignore[attr-defined]
     return (node.type, str(node), node.start_pos, node.line, node.column, node.end_line,
             node.end_column, node.end_pos)
 
@@ -83,7 +91,14 @@ def _read_whole(node: object) -> int:
     """The objects read whole in a tree (those its OBJECT_BLOCK tokens carry)."""
     if isinstance(node, Tree):
         return sum(_read_whole(child) for child in node.children)
-    return len(node.read) if isinstance(node, ReadToken) else 0
+    return len(node.read) if isinstance(node, ReadToken) and node.type == BLOCK else 0
+
+
+def _sections_read_whole(node: object) -> list[str]:
+    """The sections read whole in a tree, by rule."""
+    if isinstance(node, Tree):
+        return [kind for child in node.children for kind in _sections_read_whole(child)]
+    return [node.read.kind] if isinstance(node, ReadToken) and isinstance(node.read, SectionText) else []
 
 
 def _parse(data: bytes, dialect: Dialect | None, whole: bool) -> tuple[object, object, int]:
@@ -102,7 +117,7 @@ def _parse(data: bytes, dialect: Dialect | None, whole: bool) -> tuple[object, o
         document.parse_text = saved  # type: ignore[assignment]
     read_whole = sum(_read_whole(tree) for tree in result.trees)
     if not whole:
-        assert not read_whole
+        assert not read_whole and not any(_sections_read_whole(tree) for tree in result.trees)
     return doc, [_outline(tree) for tree in result.trees], read_whole
 
 
@@ -128,9 +143,15 @@ def test_the_examples_are_read_whole():
 
 @pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus is not beside the project")
 def test_the_real_corpus_is_read_whole():
+    """Every object, the preamble, the material list and the hierarchy list of each export."""
     for path in sorted(CORPUS.glob("*.rtg")):
         data = path.read_bytes()
         assert assert_same_parse(data) == data.count(b"OBJECT_START"), path.name
+        source = decode(data, path.name).source
+        assert source is not None
+        trees = recovery.parse_text(source, Dialect.RTG20).trees
+        assert [kind for tree in trees for kind in _sections_read_whole(tree)] == [
+            "preamble", "material_list", "hierarchy_list"], path.name
 
 
 @campaign(400)

@@ -6,7 +6,7 @@ decoders; numbers that do not fit become RTG106 issues."""
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar
 
 from lark import Token, Tree
@@ -47,7 +47,16 @@ from rtglint.parse.rows.numbers import INT32_MAX
 from rtglint.parse.rows.pieces import RowCheck, RowPiece, Waiting
 from rtglint.parse.rows.routes import DocumentLists
 from rtglint.parse.stream_columns import StreamColumns
-from rtglint.parse.whole_objects import BLOCK, ListText, ObjectText, UsesText, take_objects
+from rtglint.parse.whole_objects import (
+    BLOCK,
+    SECTION_BLOCKS,
+    ListText,
+    ObjectText,
+    SectionText,
+    UsesText,
+    take_objects,
+    take_section,
+)
 from rtglint.reading.dialect import Dialect, Profile
 from rtglint.reading.findings import Finding, Issue, pointer
 from rtglint.reading.source import SourceText, Span
@@ -165,12 +174,16 @@ class _Builder:
 
     def reals(self, token: Token | None) -> tuple[Real, ...]:
         """The numbers of a VEC3/VEC4/MAT16/REAL token, each with its own span."""
-        if self.missing(token):
+        return self.reals_of(self.word(token))
+
+    @staticmethod
+    def reals_of(word: Word | None) -> tuple[Real, ...]:
+        """The numbers of a VEC3/VEC4/MAT16/REAL word, each with its own span."""
+        if word is None:
             return ()
-        assert token is not None
-        text = str(token)
-        first_line = token.line or 1
-        first_column = token.column or 1
+        text = word.text
+        first_line = word.span.line
+        first_column = word.span.column
         out: list[Real] = []
         for match in _NUMBER.finditer(text):
             newline = text.rfind("\n", 0, match.start())
@@ -195,6 +208,23 @@ class _Builder:
                 return child
         return None
 
+    def section_text(self, tree: Tree) -> SectionText:
+        """What the parser read of a section of the preamble's kind, a material list or a
+        hierarchy list (or a line or part of one), as a whole read makes it."""
+        head: Word | None = None
+        words: dict[str, Word] = {}
+        parts: list[SectionText] = []
+        for k, child in enumerate(tree.children):
+            if isinstance(child, Tree):
+                parts.append(self.section_text(child))
+                continue
+            if not k:
+                head = Word(str(child), token_span(child))
+            word = self.word(child)
+            if word is not None:
+                words.setdefault(child.type, word)
+        return SectionText(str(tree.data), head, words, tuple(parts))
+
     @staticmethod
     def subtrees(tree: Tree) -> Iterator[Tree]:
         for child in tree.children:
@@ -202,10 +232,12 @@ class _Builder:
                 yield child
 
     def build(self) -> Document:
-        handlers: dict[str, Callable[[Tree], None]] = {
+        sections: dict[str, Callable[[SectionText], None]] = {
             "preamble": self.preamble,
             "material_list": self.material_list,
             "hierarchy_list": self.hierarchy_list,
+        }
+        handlers: dict[str, Callable[[Tree], None]] = {
             "object_section": self.object_section,
             "texture_table": self.texture_table,
             "animation_list": self.animation_list,
@@ -216,12 +248,18 @@ class _Builder:
                 continue
             for section in tree.children:
                 if isinstance(section, Tree):
-                    handler = handlers.get(str(section.data))
+                    kind = str(section.data)
+                    handler = handlers.get(kind)
                     if handler is not None:
                         handler(section)
+                    elif kind in sections:
+                        sections[kind](self.section_text(section))
                 elif section.type == BLOCK:  # objects read whole (rtglint.parse.whole_objects)
                     for text in take_objects(section):
                         self.object_text(text)
+                elif section.type in SECTION_BLOCKS:  # a section read whole, the same way
+                    read = take_section(section)
+                    sections[read.kind](read)
         self.lists.decode()
         objects = tuple(parts.build() for parts in self.objects)
         decoded_together = {
@@ -249,97 +287,88 @@ class _Builder:
         )
 
     # -- preamble -------------------------------------------------------------------------
-    def preamble(self, tree: Tree) -> None:
-        for line in self.subtrees(tree):
-            kind = str(line.data)
-            head = line.children[0]
-            assert isinstance(head, Token)
-            tag = Word(str(head), token_span(head))
+    def preamble(self, section: SectionText) -> None:
+        for line in section.parts:
+            kind, tag, words = line.kind, line.head, line.words
+            assert tag is not None
             if kind == "header_line":
-                self.headers.append(HeaderLine(tag, self.word(self.first(line, "TEXT"))))
+                self.headers.append(HeaderLine(tag, words.get("TEXT")))
             elif kind == "counter_line":
-                value = self.count(self.first(line, "INT"))
+                value = self.count_of(words.get("INT"))
                 if value is not None:
                     self.counters.append(CounterLine(tag, value))
             elif kind == "flag_line":
-                flag = FlagLine(tag, self.word(self.first(line, "NAME")))
+                flag = FlagLine(tag, words.get("NAME"))
                 self.flags.append(flag)
                 self.flag_map.setdefault(tag.text, flag)
             elif kind == "selection_line":
-                self.selections.append(SelectionLine(tag, self.word(self.first(line, "NAME"))))
+                self.selections.append(SelectionLine(tag, words.get("NAME")))
 
     # -- materials ------------------------------------------------------------------------
-    def material_list(self, tree: Tree) -> None:
+    def material_list(self, section: SectionText) -> None:
         base = pointer("materials") if not self.material_lists else pointer("material_lists", len(self.material_lists))
-        tag = self.first(tree, "MATERIAL_LIST")
-        materials = tuple(self.material(m, f"{base}/{i}") for i, m in enumerate(self.subtrees(tree)))
+        words = section.words
+        materials = tuple(self.material(m, f"{base}/{i}") for i, m in enumerate(section.parts))
         self.material_lists.append(MaterialList(
-            tag=self.word(tag) or Word("MATERIAL_LIST", Span.point(1)),
-            count=self.count(self.first(tree, "INT")),
+            tag=words.get("MATERIAL_LIST") or Word("MATERIAL_LIST", Span.point(1)),
+            count=self.count_of(words.get("INT")),
             materials=materials,
-            end=self.word(self.first(tree, "END_MATERIAL_LIST")),
+            end=words.get("END_MATERIAL_LIST"),
             pointer=base,
         ))
 
-    def material(self, tree: Tree, path: str) -> Material:
+    def material(self, section: SectionText, path: str) -> Material:
         name: Word | None = None
         texture_name: Word | None = None
         properties: list[MaterialProperty] = []
         paths: list[TexturePath] = []
-        for line in self.subtrees(tree):
-            kind = str(line.data)
+        for line in section.parts:
+            kind, tag, words = line.kind, line.head, line.words
+            assert tag is not None
             if kind == "material_name":
-                name = name or self.word(self.first(line, "NAME"))
+                name = name or words.get("NAME")
             elif kind == "material_property":
-                tag = line.children[0]
-                assert isinstance(tag, Token)
-                value = self.first(line, "VEC3", "REAL")
-                properties.append(MaterialProperty(Word(str(tag), token_span(tag)), self.reals(value)))
+                properties.append(MaterialProperty(tag, self.reals_of(words.get("VEC3") or words.get("REAL"))))
             elif kind == "texture_name":
-                texture_name = self.word(self.first(line, "NAME"))
+                texture_name = words.get("NAME")
             elif kind == "texture_path":
-                tag = line.children[0]
-                assert isinstance(tag, Token)
-                found = self.word(self.first(line, "PATH"))
+                found = words.get("PATH")
                 if found is not None:
-                    channel = self.word(self.first(line, "NAME")) if str(tag) == "FILENAME" else None
-                    paths.append(TexturePath(Word(str(tag), token_span(tag)), channel, found))
-        index_token = self.first(tree, "INT")
-        index = self.count(index_token) or Count("", None, token_span(tree.children[0]))  # type: ignore[arg-type]
-        material_tag = tree.children[0]
-        assert isinstance(material_tag, Token)
-        return Material(Word(str(material_tag), token_span(material_tag)), index, name,
-                        tuple(properties), texture_name, tuple(paths), path)
+                    channel = words.get("NAME") if tag.text == "FILENAME" else None
+                    paths.append(TexturePath(tag, channel, found))
+        material_tag = section.head
+        assert material_tag is not None
+        index = self.count_of(section.words.get("INT")) or Count("", None, material_tag.span)
+        return Material(material_tag, index, name, tuple(properties), texture_name, tuple(paths), path)
 
     # -- hierarchy ------------------------------------------------------------------------
-    def transforms(self, trees: list[Tree]) -> tuple[TransformLine, ...]:
+    def transforms(self, lines: Sequence[SectionText]) -> tuple[TransformLine, ...]:
         out = []
-        for line in trees:
-            tag = line.children[0]
-            assert isinstance(tag, Token)
-            out.append(TransformLine(Word(str(tag), token_span(tag)),
-                                     self.reals(self.first(line, "VEC3", "VEC4", "MAT16"))))
+        for line in lines:
+            tag, words = line.head, line.words
+            assert tag is not None
+            out.append(TransformLine(tag, self.reals_of(words.get("VEC3") or words.get("VEC4") or words.get("MAT16"))))
         return tuple(out)
 
-    def hierarchy_list(self, tree: Tree) -> None:
+    def hierarchy_list(self, section: SectionText) -> None:
         base = pointer("hierarchy") if not self.hierarchy_lists else pointer("hierarchy_lists", len(self.hierarchy_lists))
         nodes = []
-        for i, node in enumerate(self.subtrees(tree)):
-            level = self.count(self.first(node, "INT"))
-            kind = self.word(self.first(node, "NODE_KIND"))
-            name = self.word(self.first(node, "NAME"))
+        for i, node in enumerate(section.parts):
+            words = node.words
+            level = self.count_of(words.get("INT"))
+            kind = words.get("NODE_KIND")
+            name = words.get("NAME")
             if level is None or kind is None or name is None:
                 continue
-            nodes.append(HierarchyNode(level, kind, name, self.transforms(list(self.subtrees(node))),
-                                       f"{base}/nodes/{i}"))
-        tag = self.first(tree, "HIERARCHY_LIST")
+            nodes.append(HierarchyNode(level, kind, name, self.transforms(node.parts), f"{base}/nodes/{i}"))
+        words = section.words
         self.hierarchy_lists.append(HierarchyList(
-            tag=self.word(tag) or Word("HIERARCHY_LIST", Span.point(1)),
-            info_level=self.word(self.first(tree, "INFO_LEVEL")),
-            top_level_count=self.count(self.first(tree, "INT")),
-            descriptor=self.word(self.first(tree, "TOP_LEVEL")),
+            tag=words.get("HIERARCHY_LIST") or Word("HIERARCHY_LIST", Span.point(1)),
+            info_level=words.get("INFO_LEVEL"),
+            top_level_count=self.count_of(words.get("INT")),
+            descriptor=words.get("TOP_LEVEL"),
             nodes=tuple(nodes),
-            end=self.word(self.first(tree, "END_HIERARCHY_LIST")),
+            end=words.get("END_HIERARCHY_LIST"),
             pointer=base,
         ))
 
@@ -512,7 +541,7 @@ class _Builder:
             for j, entry in enumerate(self.subtrees(frame)):
                 kind = str(entry.data)
                 name = None if kind == "bare_record" else self.word(self.first(entry, "NAME"))
-                records.append(FrameRecord(name, self.transforms(list(self.subtrees(entry))),
+                records.append(FrameRecord(name, self.transforms([self.section_text(t) for t in self.subtrees(entry)]),
                                            f"{frame_path}/records/{j}"))
             tag = frame.children[0]
             assert isinstance(tag, Token)

@@ -19,11 +19,13 @@ and why each is worth it:
   terminal's regular expression, which walks every character of every row (it replaces
   those lexers' ``next_token``, and moves the ``LexerState``'s line counter past the rows):
   the rows of a big list cost the parser a search at memory speed.
-* :func:`read_objects_whole` makes the states that may begin a section read a run of
-  objects of the common shape in one token (``OBJECT_BLOCK``, a :class:`ReadToken` that
-  carries what was read), where the parser's state (``ParserState.position`` in its
-  ``parse_conf``) accepts one: 20,000 small objects are 1.4 s with it against 3.4 s as
-  fifteen tokens each.
+* :func:`read_whole` makes the states that may begin a section read a run of objects of
+  the common shape in one token (``OBJECT_BLOCK``, a :class:`ReadToken` that carries what
+  was read), where the parser's state (``ParserState.position`` in its ``parse_conf``)
+  accepts one: 20,000 small objects are 1.4 s with it against 3.4 s as fifteen tokens
+  each. The preamble, a material list and a hierarchy list are read the same way
+  (``PREAMBLE_BLOCK``, ``MATERIAL_BLOCK``, ``HIERARCHY_BLOCK``): some 85 tokens of a small
+  Maya export, 1.6M of its 8.1M instructions.
 * :func:`root_lexer_without` rebuilds the contextual lexer's fallback (``root_lexer``, a
   ``lark.lexer.BasicLexer`` of every terminal, made from a copy of the parser's
   ``lexer_conf``) without ``ROWS``: the fallback names the token found where another was
@@ -76,14 +78,14 @@ def parse(lark: Lark, text: str, *, at: int = 0, start: str = "start",
           on_error: Callable[[UnexpectedInput], bool] | None = None, objects_whole: bool = False,
           lines_left_out: LinesLeftOut | None = None) -> Tree:
     """``lark.parse`` of ``text`` from offset ``at``; with ``objects_whole`` the lexer reads
-    objects whole where :func:`read_objects_whole` taught it to, and ``lines_left_out``
+    objects (and sections) whole where :func:`read_whole` taught it to, and ``lines_left_out``
     counts the lines an elided text's stand-ins between two offsets stand for."""
     piece = _ParseText(text, at, len(text), objects_whole, lines_left_out)
     return lark.parse(piece, start=start, on_error=on_error)  # type: ignore[arg-type]
 
 
 class ReadToken(Token):
-    """A token read by a reader of :func:`read_objects_whole`, with what it read."""
+    """A token read by a reader of :func:`read_whole`, with what it read."""
 
     __slots__ = ("read",)
     read: Any
@@ -132,11 +134,13 @@ def scan_rows(lark: Lark, find: RowsFinder) -> None:
 
 
 @cache
-def read_objects_whole(lark: Lark, first: str, terminal: str, read: Reader) -> None:
-    """Let the lexer states of ``lark`` that may read ``first`` try ``read`` first, in a
-    parse that asks for it (:func:`parse`'s ``objects_whole``), at a line that starts with
-    ``first``, where the parser accepts ``terminal`` next: a :class:`ReadToken` of type
-    ``terminal`` that carries what ``read`` made of the text, else the lexer's own token."""
+def read_whole(lark: Lark, first: str, terminal: str, read: Reader, prefix: str = "") -> None:
+    """Let the lexer states of ``lark`` that may read the terminal ``first`` try ``read``
+    first, in a parse that asks for it (:func:`parse`'s ``objects_whole``), at a line that
+    starts with ``prefix`` (default: ``first``, a keyword's name), where the parser accepts
+    ``terminal`` next: a :class:`ReadToken` of type ``terminal`` that carries what ``read``
+    made of the text, else the lexer's own token."""
+    prefix = prefix or first
     for basic in _lexers(lark, first):
         regular = basic.next_token
 
@@ -146,7 +150,7 @@ def read_objects_whole(lark: Lark, first: str, terminal: str, read: Reader) -> N
             whole: str = text.text
             pos: int = counter.char_pos
             if (parser_state is None or not getattr(text, "objects_whole", False)
-                    or not whole.startswith(first, pos)
+                    or not whole.startswith(prefix, pos)
                     or terminal not in parser_state.parse_conf.states[parser_state.position]):
                 return regular(lex_state, parser_state)
             found = read(whole, pos, text.end, counter.line, counter.line_start_pos, text.lines_left_out)

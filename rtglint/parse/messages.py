@@ -49,7 +49,7 @@ _DISPLAY: dict[str, str] = {
     "FRAME_STAMP": "a frame (0001.0:)",
     "CHANNEL": "a channel name (X_Rotate)",
 }
-_HIDDEN = frozenset(("BAD_ROW", "OBJECT_BLOCK"))
+_HIDDEN = frozenset(("BAD_ROW", "OBJECT_BLOCK", "PREAMBLE_BLOCK", "MATERIAL_BLOCK", "HIERARCHY_BLOCK"))
 
 # Every tag of every dialect, for RTG104's suggestions and RTG407's foreign constructs.
 _TAGS: dict[Dialect, frozenset[str]] = {

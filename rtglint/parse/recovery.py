@@ -23,7 +23,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from rtglint.parse import lark_hooks, messages
 from rtglint.parse.grammars import parser
-from rtglint.parse.whole_objects import read_objects_whole
+from rtglint.parse.whole_objects import read_objects_whole, read_sections_whole
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Issue, Related
 from rtglint.reading.source import SourceText, Span
@@ -401,6 +401,7 @@ def parse_text(source: SourceText, dialect: Dialect, *, objects_whole: bool = Tr
     is off (the tests compare the two)."""
     lark: Lark = parser(dialect)
     read_objects_whole(lark)
+    read_sections_whole(lark)
     result = ParseResult()
     recovery = _Recovery(source, dialect, result)
     lines_left_out = source.elided.lines_left_out if source.elided is not None else None
