@@ -8,7 +8,7 @@ import random
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from rtglint.model.rows import PolygonList, RowTable
@@ -559,3 +559,36 @@ def test_the_routes_docstring_shows_each_kinds_decoders_in_their_order() -> None
     for tag, kind in routes.KINDS.items():
         line = next(line for line in doc.splitlines() if " -> " in line and tag in line.strip().split("  ")[0].split(", "))
         assert " -> ".join([*(names[d.__name__] for d in kind.blocks), "row by row"]) in line, tag
+
+
+_SMALL_ROWS = st.lists(st.sampled_from([
+    "0.5 1.0 -2.25", "  -0.000000 0.100000 3.000000", "1 2 3", "1e3 nan -inf", "7 0.1 0.2 0.3",
+    "0.1 0.2", "0.1 0.2 0.3 0.4", "1.0 2.0 x", "", "   ", "\t1.5\t2.5 3.5  ", "+.5 -.5 5."]),
+    min_size=1, max_size=12)
+
+
+@settings(max_examples=400, deadline=None)
+# (three counted rows and a blank line hold as many tokens as four plain rows)
+@example(rows=["7 0.1 0.2 0.3", "", "7 0.1 0.2 0.3", "7 0.1 0.2 0.3"], end="\n", after="", counters=False, width=3)
+@example(rows=["7 0.1 0.2 0.3", "   ", "7 0.1 0.2 0.3", "7 0.1 0.2 0.3"], end="\r\n", after="\n", counters=True,
+         width=3)
+@given(rows=_SMALL_ROWS, end=st.sampled_from(["\n", "\r\n"]), after=st.sampled_from(["", "\n", "\n\n  ", "\r\n    "]),
+       counters=st.booleans(), width=st.sampled_from([2, 3]))
+def test_small_plain_rows_are_the_row_by_row_rows(rows: list[str], end: str, after: str, counters: bool,
+                                                   width: int) -> None:
+    """A small block taken in one go (every row matching, no blank line inside, no counter)
+    gives the table and the issues of the row-by-row loop; any other block is left to it."""
+    text = end.join(rows) + end + after
+    terminal = "VEC3_ROW" if width == 3 else "VEC2_ROW"
+    check, issues = _check(text, "VERTEX" if width == 3 else "TEXCOORD", terminal)
+    form = RowForm(width, width, counters, np.float64, Dialect.RTG20)
+    fast = vectors.rows_one_by_one([RowPiece(text, 4)], form, check)
+    found = list(issues)
+    issues.clear()
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(vectors, "_plain_rows", lambda *args: None)
+        slow = vectors.rows_one_by_one([RowPiece(text, 4)], form, check)
+    _equal(fast, slow)
+    assert [str(issue) for issue in found] == [str(issue) for issue in issues]
+    for name in ("values", "widths", "has_counter", "counters", "lines", "valid"):
+        assert getattr(fast, name).dtype == getattr(slow, name).dtype, name

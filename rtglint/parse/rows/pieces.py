@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator, Sequence
+from functools import cache
 
 import numpy as np
 
@@ -168,6 +169,11 @@ class RowCheck:
         """The dtype of the values of a bulk-decoded list of this kind."""
         return np.float64 if self.exact else _VALUE_DTYPE.get(self.list_tag, np.float64)
 
+    def all_match(self, text: str) -> bool:
+        """Whether every row of ``text`` (rows up to a line end, blank lines among them)
+        matches the pattern: the row pattern repeated, matched once."""
+        return _repeated(self.pattern).fullmatch(text) is not None
+
     def rows(self, piece: RowPiece) -> Iterator[tuple[int, list[str] | None]]:
         """(line, tokens) of each non-blank row of a block; tokens None when the row does not
         match the pattern (the problem is reported)."""
@@ -214,3 +220,10 @@ class Waiting:
     owner: int
     size: int = 0
     table: Table | RowCut | None = None
+
+
+@cache
+def _repeated(row: re.Pattern[str]) -> re.Pattern[str]:
+    """Rows of ``row`` one after the other (each ends at its line end, blank lines after it),
+    and the indentation of the next tag's line."""
+    return re.compile(rf"(?:{row.pattern})+[ \t]*")

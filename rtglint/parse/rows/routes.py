@@ -17,7 +17,8 @@ and every list decoded on its own (2, 3, and a gathered list its kind's bulk dec
 decline) is decoded ``CHUNK`` bytes at a time, each chunk by the bulk decoders of its kind
 in the order :data:`KINDS` declares (each gives exactly what the next would, or declines),
 and a chunk they all decline, or one below ``SMALL`` bytes, row by row, where every bad row
-is reported at its token::
+is reported at its token (a small numeric block whose rows all match, one a line and without
+counters, in one go: ``vectors._plain_rows``)::
 
     VERTEX, NORMAL, TEXCOORD, COLOR   fixed-point rows -> full rows -> token scan -> row by row
                                       (rtglint.parse.rows.vectors)

@@ -19,6 +19,7 @@ so indices keep their meaning. Rows the parser skipped (``BAD_ROW``) become plac
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import fields
 
@@ -122,6 +123,10 @@ def rows_one_by_one(pieces: Sequence[RowPiece], form: RowForm, check: RowCheck) 
     """Every row matched against the row pattern, a bad one reported and kept as an invalid
     placeholder row (float64 values: the row-by-row path never narrows them)."""
     width, max_width, counters_on = form.width, form.max_width, form.counters_on
+    if len(pieces) == 1 and not pieces[0].bad and pieces[0].stop - pieces[0].start < tuning.SMALL:
+        plain = _plain_rows(pieces[0], width, max_width, check)  # (a bigger block is here because
+        if plain is not None:                                     # the bulk decoders declined it)
+            return plain
     values: list[list[float]] = []
     widths: list[int] = []
     has_counter: list[bool] = []
@@ -190,6 +195,36 @@ class TableMerge:
 
     def result(self) -> RowTable:
         return RowTable(**{name: column.result() for name, column in self.columns.items()})
+
+
+_BLANK_LINE = re.compile(r"\n[ \t]*\r?\n")
+
+
+def _plain_rows(piece: RowPiece, width: int, max_width: int, check: RowCheck) -> RowTable | None:
+    """The rows of a small block in the commonest form, taken in one go: every row matches
+    the pattern (checked at once, :meth:`RowCheck.all_match`), one row a line (blank lines
+    only after the last), ``width`` values a row and no counter; each value as the row by
+    row path reads it (``float``). None for any other block, then read row by row. (The
+    rows of a 2.3 KB Maya export: 1.1M instructions row by row, 0.8M so.)"""
+    body = piece.body
+    rows_end = len(body.rstrip(" \t\r\n"))
+    rows = body.count("\n", 0, rows_end) + 1
+    tokens = body.split()
+    # (each row holds ``width`` values and perhaps a counter: as many tokens as values, no counter)
+    if not rows_end or len(tokens) != rows * width or _BLANK_LINE.search(body, 0, rows_end) \
+            or not check.all_match(body):
+        return None
+    values = np.array(list(map(float, tokens)), dtype=np.float64).reshape(rows, width)
+    if max_width > width:
+        values = np.concatenate((values, np.full((rows, max_width - width), np.nan)), axis=1)
+    return RowTable(
+        values=values,
+        widths=np.full(rows, width, dtype=np.int8),
+        has_counter=np.zeros(rows, dtype=bool),
+        counters=np.zeros(rows, dtype=np.int64),
+        lines=np.arange(piece.line, piece.line + rows, dtype=np.int64),
+        valid=np.ones(rows, dtype=bool),
+    )
 
 
 def no_rows(form: RowForm) -> RowTable:
