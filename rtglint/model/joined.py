@@ -82,13 +82,14 @@ def _make(doc: Document, attribute: str) -> Iterator[Joined[Any]]:
 
 
 def _joined(run: list[tuple[ObjectSection, RowTable | PolygonList]]) -> Joined[Any]:
+    if len(run) == 1:  # one object (every small file): its own table, no arrays to join
+        obj, table = run[0]
+        return Joined(table, (obj,), np.array([0, len(table)], dtype=np.int64))
     objects = tuple(obj for obj, _ in run)
     sizes = np.fromiter((len(table) for _, table in run), dtype=np.int64, count=len(run))
     starts = np.zeros(len(run) + 1, dtype=np.int64)
     np.cumsum(sizes, out=starts[1:])
     tables = [table for _, table in run]
-    if len(tables) == 1:
-        return Joined(tables[0], objects, starts)  # type: ignore[arg-type]
     if isinstance(tables[0], PolygonList):
         return Joined(join_polygons(tables), objects, starts)  # type: ignore[arg-type]
     return Joined(join_rows(tables), objects, starts)  # type: ignore[arg-type]
