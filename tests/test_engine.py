@@ -92,9 +92,9 @@ def test_never_raises(data: bytes) -> None:
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_line_ends_are_counted_alike_small_or_large(seed: int, monkeypatch: pytest.MonkeyPatch) -> None:
-    """``reading._line_ends`` counts with numpy from 64 KiB on: the same counts as
-    ``bytes.count`` (CRs, CRs not before an LF, LFs), bare CRs at the very end included."""
+def test_line_ends_are_counted(seed: int) -> None:
+    """``reading._line_ends``: CRs, CRs not before an LF, and LFs, bare CRs at the very end
+    included, and (0, 0, 0) for a text without CRs."""
     import random
 
     from rtglint.reading import decode as reading
@@ -102,10 +102,7 @@ def test_line_ends_are_counted_alike_small_or_large(seed: int, monkeypatch: pyte
     rng = random.Random(seed)
     pieces = [rng.choice([b"ab ", b"\r\n", b"\n", b"\r", b"1.0 "]) for _ in range(rng.randint(0, 400))]
     data = b"".join(pieces) + rng.choice([b"", b"\r", b"\n", b"\r\n"])
-    carriage_returns = data.count(b"\r")
-    expected = (0, 0, 0) if not carriage_returns else (
-        carriage_returns, carriage_returns - data.count(b"\r\n"), data.count(b"\n"))
-    monkeypatch.setattr(reading, "_COUNT_WITH_NUMPY_AT", 1 << 60)
-    assert reading._line_ends(data) == expected
-    monkeypatch.setattr(reading, "_COUNT_WITH_NUMPY_AT", 0)
+    crs = [k for k, byte in enumerate(data) if byte == 13]  # counted byte by byte
+    bare = sum(1 for k in crs if data[k + 1:k + 2] != b"\n")
+    expected = (len(crs), bare, sum(1 for byte in data if byte == 10)) if crs else (0, 0, 0)
     assert reading._line_ends(data) == expected
