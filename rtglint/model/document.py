@@ -425,12 +425,12 @@ class Joined(Generic[T]):
 
     def local_rows(self) -> np.ndarray:
         """For each joined row, its row in its object's list."""
-        sizes = np.diff(self.starts)
+        sizes = self.starts[1:] - self.starts[:-1]
         return np.arange(int(self.starts[-1]), dtype=np.int64) - np.repeat(self.starts[:-1], sizes)
 
     def per_row(self, values: Sequence[int]) -> np.ndarray:
         """One value per object (in ``objects`` order) spread to each of its joined rows."""
-        return np.repeat(np.asarray(values, dtype=np.int64), np.diff(self.starts))
+        return np.repeat(np.asarray(values, dtype=np.int64), self.starts[1:] - self.starts[:-1])
 
     def per_entry(self, group: IndexGroup, values: Sequence[int]) -> np.ndarray:
         """One value per object spread to each index of ``group`` (this table's polygons'
@@ -461,12 +461,15 @@ class Derived:
     as the rules run. (A plain slotted class, not a record: one fewer class to make at
     start-up, and nothing compares or prints it.)"""
 
-    __slots__ = ("joined_rows", "joined_polygons", "content_verdicts", "skipped_lines")
+    __slots__ = ("joined_rows", "joined_polygons", "flag_states", "content_verdicts", "skipped_lines")
 
     def __init__(self) -> None:
         # rtglint.model.joined.joined_rows: per list kind (vertex, color, normal, texcoord)
         self.joined_rows: dict[str, tuple[Joined[RowTable], ...]] = {}
         self.joined_polygons: tuple[Joined[PolygonList], ...] | None = None  # joined.joined_polygons
+        # rtglint.rules.flags.flag_state: per flag name, what its line says (asked some twenty
+        # times a file by the flag rules)
+        self.flag_states: dict[str, Any] = {}
         # rtglint.rules.flags.content_says: per flag name, what the whole file's content says
         self.content_verdicts: dict[str, bool | None] = {}
         self.skipped_lines: list[int] | None = None  # rtglint.rules.counts.undisturbed: sorted

@@ -98,13 +98,24 @@ class FlagState:
 
 
 def flag_state(doc: Document, name: str) -> FlagState:
+    states = doc.derived.flag_states
+    state: FlagState | None = states.get(name)
+    if state is None:
+        state = states[name] = _flag_state(doc, name)
+    return state
+
+
+_VALUES = {"on": True, "off": False}
+
+
+def _flag_state(doc: Document, name: str) -> FlagState:
     line = doc.flag(name)
     if line is None:
         # rtg18's OUTPUT_VERT_COLORS is new in v1.8: files before it lack the line (= off).
         off = name == VERT_COLORS and doc.dialect is Dialect.RTG18
         return FlagState(name, False if off else None, None)
     value = line.value.text if line.value is not None else None
-    return FlagState(name, {"on": True, "off": False}.get(value or ""), line)
+    return FlagState(name, _VALUES.get(value or ""), line)
 
 
 def _flag_span(line: FlagLine) -> Span:
@@ -126,7 +137,7 @@ def _others(count: int, what: str, scope: str) -> str:
 
 def _first_and_rest(mask: np.ndarray) -> tuple[int, int] | None:
     """The first True row of ``mask`` and how many other rows are True."""
-    rows = np.flatnonzero(mask)
+    rows = mask.nonzero()[0]
     if rows.size == 0:
         return None
     return int(rows[0]), int(rows.size - 1)
@@ -531,7 +542,6 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
         if maya_variant != maya_habit:
             continue
         relation = f"lacks its {letter} group" if state.on else f"has an {letter} group"
-        fix = None if maya_variant else _flag_fix(doc, state)
         for joined in joined_polygons(doc):
             rows = joined.rows
             present = _group_presence(rows, letter)
@@ -541,7 +551,7 @@ def _polygon_group_findings(doc: Document, ctx: RuleContext, maya_variant: bool)
                               {"polygon": row, "relation": relation, "flag": name, "state": state.words,
                                "others": _others(rest, "polygon", "this object"), "object": _object_label(obj)},
                               pointer=pointer("objects", obj.index, "polygons", row), related=state.related(),
-                              fix=fix)
+                              fix=None if maya_variant else _flag_fix(doc, state))
 
 
 @rule(
@@ -619,7 +629,6 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
     if state.on is None:
         return
     relation = "lacks its index counter" if state.on else "has an index counter"
-    fix = _flag_fix(doc, state)
     for attribute, segment in _ROW_LISTS:
         for joined in joined_rows(doc, attribute):
             table = joined.rows
@@ -630,7 +639,8 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
                               {"list": found.tag.text, "row": row, "where": f" of object {_object_label(obj)}",
                                "relation": relation, "state": state.words,
                                "others": _others(rest, "row", "this list")},
-                              pointer=pointer("objects", obj.index, segment, row), related=state.related(), fix=fix)
+                              pointer=pointer("objects", obj.index, segment, row), related=state.related(),
+                              fix=_flag_fix(doc, state))
     for polygons_joined in joined_polygons(doc):
         rows = polygons_joined.rows
         for obj, row, at, rest in polygons_joined.first_per_object(rows.valid & (rows.has_counter != state.on)):
@@ -638,7 +648,8 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
                           {"list": "POLYGON", "row": row, "where": f" of object {_object_label(obj)}",
                            "relation": relation, "state": state.words,
                            "others": _others(rest, "row", "this list")},
-                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related(), fix=fix)
+                          pointer=pointer("objects", obj.index, "polygons", row), related=state.related(),
+                          fix=_flag_fix(doc, state))
     for table_section in doc.texture_tables:
         offending = [e for e in table_section.entries if (e.index is not None) != state.on]
         if offending:
@@ -647,7 +658,7 @@ def index_counter_flag_mismatch(doc: Document, ctx: RuleContext) -> Iterator[Fin
             yield Finding(doc.source.token_span(entry.span.line, 0),
                           {"list": "TEXTURE_TABLE", "row": row, "where": "", "relation": relation,
                            "state": state.words, "others": _others(len(offending) - 1, "row", "this list")},
-                          pointer=entry.pointer, related=state.related(), fix=fix)
+                          pointer=entry.pointer, related=state.related(), fix=_flag_fix(doc, state))
 
 
 # --- RTG406 ---------------------------------------------------------------------------------
