@@ -1,4 +1,4 @@
-"""Objects and sections read whole (``rtglint/parse/whole_objects.py``) give exactly the document of the grammar.
+"""Objects and sections read whole (``rtglint/parse/whole_sections.py``) give exactly the document of the grammar.
 
 Every input is parsed twice: as rtglint parses it (objects of the common shape read in one
 OBJECT_BLOCK token, the preamble, material lists and hierarchy lists in one token each) and
@@ -24,7 +24,7 @@ from rtglint.parse import builder as document
 from rtglint.parse import recovery
 from rtglint.parse.grammars import parser
 from rtglint.parse.lark_hooks import ReadToken
-from rtglint.parse.whole_objects import BLOCK, SECTION_BLOCKS, SectionText
+from rtglint.parse.whole_sections import BLOCK, SECTION_BLOCKS, SectionText
 from rtglint.reading.decode import decode
 from rtglint.reading.dialect import Dialect, sniff_dialect, sniff_profile
 from rtglint.reading.source import SourceText

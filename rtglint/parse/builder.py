@@ -47,7 +47,7 @@ from rtglint.parse.rows.numbers import INT32_MAX
 from rtglint.parse.rows.pieces import RowCheck, RowPiece, Waiting
 from rtglint.parse.rows.routes import DocumentLists
 from rtglint.parse.stream_columns import StreamColumns
-from rtglint.parse.whole_objects import (
+from rtglint.parse.whole_sections import (
     BLOCK,
     SECTION_BLOCKS,
     ListText,
@@ -254,7 +254,7 @@ class _Builder:
                         handler(section)
                     elif kind in sections:
                         sections[kind](self.section_text(section))
-                elif section.type == BLOCK:  # objects read whole (rtglint.parse.whole_objects)
+                elif section.type == BLOCK:  # objects read whole (rtglint.parse.whole_sections)
                     for text in take_objects(section):
                         self.object_text(text)
                 elif section.type in SECTION_BLOCKS:  # a section read whole, the same way

@@ -23,7 +23,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedTok
 
 from rtglint.parse import lark_hooks, messages
 from rtglint.parse.grammars import parser
-from rtglint.parse.whole_objects import read_objects_whole, read_sections_whole
+from rtglint.parse.whole_sections import read_objects_whole, read_sections_whole
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Issue, Related
 from rtglint.reading.source import SourceText, Span
@@ -397,7 +397,7 @@ class _Recovery:
 
 def parse_text(source: SourceText, dialect: Dialect, *, objects_whole: bool = True) -> ParseResult:
     """Parse ``source``; every syntax issue is in the result, never raised. Objects of the
-    common shape are read whole (:mod:`rtglint.parse.whole_objects`) unless ``objects_whole``
+    common shape are read whole (:mod:`rtglint.parse.whole_sections`) unless ``objects_whole``
     is off (the tests compare the two)."""
     lark: Lark = parser(dialect)
     read_objects_whole(lark)

@@ -1,4 +1,5 @@
-"""Whole object sections in one token, read with the grammar's own terminals.
+"""Sections read whole, each in one token, with the grammar's own terminals: runs of objects,
+the preamble, material lists and hierarchy lists.
 
 Most sections of most files are objects written line for line as the grammar says:
 ``OBJECT_START name counters``, perhaps ``USES_MATERIAL``, tagged lists with their rows,
