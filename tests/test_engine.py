@@ -92,9 +92,10 @@ def test_never_raises(data: bytes) -> None:
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_line_ends_are_counted(seed: int) -> None:
+def test_line_ends_are_counted(seed: int, monkeypatch: pytest.MonkeyPatch) -> None:
     """``reading._line_ends``: CRs, CRs not before an LF, and LFs, bare CRs at the very end
-    included, and (0, 0, 0) for a text without CRs."""
+    included, and (0, 0, 0) for a text without CRs; counted with bytes.count and with numpy
+    (from ``tuning.COUNT_WITH_NUMPY_AT`` on) alike."""
     import random
 
     from rtglint.reading import decode as reading
@@ -105,4 +106,8 @@ def test_line_ends_are_counted(seed: int) -> None:
     crs = [k for k, byte in enumerate(data) if byte == 13]  # counted byte by byte
     bare = sum(1 for k in crs if data[k + 1:k + 2] != b"\n")
     expected = (len(crs), bare, sum(1 for byte in data if byte == 10)) if crs else (0, 0, 0)
-    assert reading._line_ends(data) == expected
+    from rtglint.support import tuning
+
+    for numpy_from in (1 << 60, 0):
+        monkeypatch.setattr(tuning, "COUNT_WITH_NUMPY_AT", numpy_from)
+        assert reading._line_ends(data) == expected

@@ -117,10 +117,20 @@ def decode(data: Buffer, path: str, *, elide_lists_from: int | None = None) -> D
 def _line_ends(data: bytes) -> tuple[int, int, int]:
     """The CRs of ``data``, the CRs not followed by LF, and the LFs (0 when there is no CR:
     not needed then)."""
-    carriage_returns = data.count(b"\r")
-    if not carriage_returns:
+    if len(data) < tuning.COUNT_WITH_NUMPY_AT:
+        carriage_returns = data.count(b"\r")
+        if not carriage_returns:
+            return 0, 0, 0
+        return carriage_returns, carriage_returns - data.count(b"\r\n"), data.count(b"\n")
+    import numpy as np
+
+    array = np.frombuffer(data, dtype=np.uint8)
+    crs = np.flatnonzero(array == 13)
+    if not crs.size:
         return 0, 0, 0
-    return carriage_returns, carriage_returns - data.count(b"\r\n"), data.count(b"\n")
+    followed = crs[crs < array.size - 1]
+    crlf = int(np.count_nonzero(array[followed + 1] == 10))
+    return int(crs.size), int(crs.size) - crlf, int(np.count_nonzero(array == 10))
 
 
 _LINE_END_NAMES = {b"\n": "LF", b"\r\n": "CRLF", b"\r": "CR"}

@@ -44,6 +44,10 @@ SPLIT_PASS_AT = 1 << 25
 # is found again by scanning at most 63 lines: 8 bytes per 64 lines (128 KiB for a file of a
 # million lines).
 CHECKPOINT = 64
+# From 64 KiB on, the CRs, CRLFs and LFs of a file decoded whole are counted with numpy:
+# the three bytes.count passes cost 10.6M instructions on the 736 KB CRLF Maya export of the
+# corpus (horse_maya.rtg), numpy 4.5M: 5% of that file's lint in a batch.
+COUNT_WITH_NUMPY_AT = 1 << 16
 # A line among the first 256 of a text is found by scanning from the top, without the line
 # index (a numpy array of every line start): a finding on an input the parser never sees
 # (RTG004, no dialect) is reported without importing numpy, 613 -> 407 M instructions. (A
