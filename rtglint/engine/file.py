@@ -37,7 +37,7 @@ def stamp(rule: Rule, finding: Finding, options: LintOptions) -> Diagnostic:
         code=rule.code,
         name=rule.name,
         severity=options.severity.get(rule.code, rule.severity),
-        message=rule.render(dict(finding.args)),
+        message=rule.render(finding.args),
         span=finding.span,
         pointer=finding.pointer,
         related=finding.related,

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any, Protocol
 
@@ -89,7 +89,7 @@ class Rule:
     def family(self) -> str:
         return self.code[:4] + "xx"
 
-    def render(self, args: dict[str, object]) -> str:
+    def render(self, args: Mapping[str, object]) -> str:
         try:
             return self.message.format(**args)
         except (KeyError, IndexError, ValueError):

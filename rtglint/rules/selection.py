@@ -56,6 +56,8 @@ class Selection:
         return [rule for rule in rules if self.enabled(rule)]
 
     def enabled_code(self, code: str) -> bool:
+        if not self.select and not self.ignore:
+            return True  # (asked for every finding of every file)
         rule = get(code)
         return True if rule is None else self.enabled(rule)
 
