@@ -48,9 +48,7 @@ def write_command(
     canonical: Annotated[bool, typer.Option("--canonical", help="Write the layout's own white space, not "
                                             "the indents and blank lines the input was read with.")] = False,
 ) -> None:
-    """Write a dump or a file as an RTG file in a dialect's canonical layout, with the white
-    space its lines were read with unless --canonical (an rtg18 texture table's .bin beside
-    it)."""
+    """Write a dump or a file as an RTG file, its white space as read unless --canonical."""
     from rtglint.api.dump import load_dump
     from rtglint.api.load import load, loads
     from rtglint.api.write import write
