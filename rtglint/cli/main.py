@@ -45,7 +45,7 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 def run() -> None:
     """The ``rtglint`` console script and ``python -m rtglint``: :func:`main` in a process
-    that ends with it. Three settings only a whole process may choose (none changes the
+    that ends with it. Four settings only a whole process may choose (none changes the
     output or the exit status), and so not made in :func:`main`, which a program may call
     and then go on:
 
@@ -58,6 +58,10 @@ def run() -> None:
       lark, typer and the rules allocates some 50,000 objects, and the default threshold
       runs the cyclic collector about 80 times over them (mypy raises it for the same
       reason). Linting creates few cycles; peak memory is the same.
+    * The heap keeps what a file's temporaries freed, for the next file's
+      (:func:`rtglint.reading.file_bytes.keep_freed_heap`): by default glibc maps every
+      block of more than 128 KiB afresh, a page fault for each of its pages: 120 corpus
+      exports, 25,910 faults by default and 8,445 so.
     * No tear-down of the interpreter at the end (:func:`_end`): the exit functions run and
       the output is flushed, then the process ends. Freeing every module and array one by
       one took 8 ms after a 5 KB file and about 40 ms after the 1M-polygon one; the system
@@ -65,8 +69,11 @@ def run() -> None:
     """
     import gc
 
+    from rtglint.reading.file_bytes import keep_freed_heap
+
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     gc.set_threshold(100_000, *gc.get_threshold()[1:])
+    keep_freed_heap()
     try:
         main()
     except SystemExit as done:

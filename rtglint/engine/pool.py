@@ -37,6 +37,7 @@ from typing import TYPE_CHECKING, Any
 
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import Linted, file_size, internal_error, lint_file
+from rtglint.reading.file_bytes import keep_freed_heap
 from rtglint.rules.registry import RULE_MODULES
 from rtglint.support.tuning import BATCH_SHARE, FILE_WEIGHT, MAX_BATCH_FILES, MIN_BATCH_WORK
 
@@ -58,9 +59,11 @@ _current: Any = None  # multiprocessing Array: the task index each worker is on
 
 
 def start_worker(current: Any, next_slot: Any) -> None:
-    """Pool initializer: take a slot in ``current``; let Ctrl-C end the worker quietly."""
+    """Pool initializer: take a slot in ``current``; let Ctrl-C end the worker quietly; keep
+    the heap's freed memory."""
     global _slot, _current
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+    keep_freed_heap()  # as the command line's own process (a forkserver's worker starts afresh)
     with next_slot.get_lock():
         _slot = next_slot.value
         next_slot.value += 1

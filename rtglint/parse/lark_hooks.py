@@ -53,11 +53,12 @@ from lark.exceptions import UnexpectedInput
 from lark.lexer import BasicLexer, TextSlice
 
 LinesLeftOut = Callable[[str, int, int], int]
-# (text, pos, limit, line, line_start, lines_left_out) -> where what was read ends: (offset,
-# line, start of that line), and what was read; None where it does not start at ``pos``
-Reader = Callable[[str, int, int, int, int, "LinesLeftOut | None"], "tuple[int, int, int, Any] | None"]
-# (text, pos, limit, lines_left_out) -> (end, lines, start of the line after) | None
-RowsFinder = Callable[[str, int, int, "LinesLeftOut | None"], "tuple[int, int, int] | None"]
+# (pos, limit) -> the rows of a list at ``pos`` in the text of one parse: (end, lines, start
+# of the line after) | None
+RowsFinder = Callable[[int, int], "tuple[int, int, int] | None"]
+# (text, pos, limit, line, line_start, rows_at) -> where what was read ends: (offset, line,
+# start of that line), and what was read; None where it does not start at ``pos``
+Reader = Callable[[str, int, int, int, int, RowsFinder], "tuple[int, int, int, Any] | None"]
 
 
 class _ParseText(TextSlice):  # type: ignore[type-arg]
@@ -65,22 +66,20 @@ class _ParseText(TextSlice):  # type: ignore[type-arg]
     dataclass would compile its methods at start-up)."""
 
     objects_whole: bool
-    lines_left_out: LinesLeftOut | None
+    rows_at: RowsFinder
 
-    def __init__(self, text: str, start: int, end: int, objects_whole: bool,
-                 lines_left_out: LinesLeftOut | None) -> None:
+    def __init__(self, text: str, start: int, end: int, objects_whole: bool, rows_at: RowsFinder) -> None:
         super().__init__(text, start, end)
         object.__setattr__(self, "objects_whole", objects_whole)  # (a TextSlice is frozen)
-        object.__setattr__(self, "lines_left_out", lines_left_out)
+        object.__setattr__(self, "rows_at", rows_at)
 
 
-def parse(lark: Lark, text: str, *, at: int = 0, start: str = "start",
-          on_error: Callable[[UnexpectedInput], bool] | None = None, objects_whole: bool = False,
-          lines_left_out: LinesLeftOut | None = None) -> Tree:
-    """``lark.parse`` of ``text`` from offset ``at``; with ``objects_whole`` the lexer reads
-    objects (and sections) whole where :func:`read_whole` taught it to, and ``lines_left_out``
-    counts the lines an elided text's stand-ins between two offsets stand for."""
-    piece = _ParseText(text, at, len(text), objects_whole, lines_left_out)
+def parse(lark: Lark, text: str, rows_at: RowsFinder, *, at: int = 0, start: str = "start",
+          on_error: Callable[[UnexpectedInput], bool] | None = None, objects_whole: bool = False) -> Tree:
+    """``lark.parse`` of ``text`` from offset ``at``, the rows of its lists where ``rows_at``
+    finds them (:func:`scan_rows`); with ``objects_whole`` the lexer reads objects (and
+    sections) whole where :func:`read_whole` taught it to."""
+    piece = _ParseText(text, at, len(text), objects_whole, rows_at)
     return lark.parse(piece, start=start, on_error=on_error)  # type: ignore[arg-type]
 
 
@@ -113,9 +112,11 @@ def _advance(lex_state: Any, token: Token, end: int, line: int, line_start: int)
 
 
 @cache
-def scan_rows(lark: Lark, find: RowsFinder) -> None:
-    """Let the lexer states of ``lark`` that may read ROWS take them where ``find`` says,
-    as one token whose value is empty (its start_pos/end_pos say where the rows are)."""
+def scan_rows(lark: Lark, finder: Callable[[str], RowsFinder]) -> None:
+    """Let the lexer states of ``lark`` that may read ROWS take them where the text's
+    :data:`RowsFinder` says (from :func:`parse`; ``finder`` makes one for a text parsed
+    otherwise), as one token whose value is empty (its start_pos/end_pos say where the rows
+    are)."""
     for basic in _lexers(lark, "ROWS"):
         regular = basic.next_token
 
@@ -123,7 +124,8 @@ def scan_rows(lark: Lark, find: RowsFinder) -> None:
             counter = lex_state.line_ctr
             text = lex_state.text
             pos: int = counter.char_pos
-            rows = find(text.text, pos, text.end, getattr(text, "lines_left_out", None))
+            rows_at = getattr(text, "rows_at", None) or finder(text.text)
+            rows = rows_at(pos, text.end)
             if rows is None:
                 return regular(lex_state, parser_state)
             end, lines, line_start = rows
@@ -153,7 +155,7 @@ def read_whole(lark: Lark, first: str, terminal: str, read: Reader, prefix: str 
                     or not whole.startswith(prefix, pos)
                     or terminal not in parser_state.parse_conf.states[parser_state.position]):
                 return regular(lex_state, parser_state)
-            found = read(whole, pos, text.end, counter.line, counter.line_start_pos, text.lines_left_out)
+            found = read(whole, pos, text.end, counter.line, counter.line_start_pos, text.rows_at)
             if found is None:
                 return regular(lex_state, parser_state)
             end, line, line_start, value = found

@@ -22,7 +22,7 @@ from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from rtglint.parse import lark_hooks, messages
-from rtglint.parse.grammars import parser
+from rtglint.parse.grammars import RowEnds, parser
 from rtglint.parse.whole_sections import read_objects_whole, read_sections_whole
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Edit, Finding, Fix, Issue, Related
@@ -404,14 +404,14 @@ def parse_text(source: SourceText, dialect: Dialect, *, objects_whole: bool = Tr
     read_sections_whole(lark)
     result = ParseResult()
     recovery = _Recovery(source, dialect, result)
-    lines_left_out = source.elided.lines_left_out if source.elided is not None else None
     text = source.text
+    rows_at = RowEnds(text, source.elided.lines_left_out if source.elided is not None else None).rows_at
     start_symbol = "start"
     position = 0
     while position < len(text):
         try:
-            result.trees.append(lark_hooks.parse(lark, text, at=position, start=start_symbol, on_error=recovery,
-                                                 objects_whole=objects_whole, lines_left_out=lines_left_out))
+            result.trees.append(lark_hooks.parse(lark, text, rows_at, at=position, start=start_symbol,
+                                                 on_error=recovery, objects_whole=objects_whole))
             return result
         except UnexpectedInput as error:
             offset = getattr(error, "pos_in_stream", None) or 0

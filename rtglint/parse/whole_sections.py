@@ -40,7 +40,6 @@ from typing import TYPE_CHECKING
 
 from rtglint.model.document import Word
 from rtglint.parse import lark_hooks
-from rtglint.parse.grammars import rows_at
 from rtglint.parse.rows.pieces import RowPiece
 from rtglint.reading.source import Span
 from rtglint.support.records import record
@@ -48,7 +47,7 @@ from rtglint.support.records import record
 if TYPE_CHECKING:
     from lark import Lark, Token
 
-    from rtglint.parse.lark_hooks import LinesLeftOut
+    from rtglint.parse.lark_hooks import RowsFinder
 
 BLOCK = "OBJECT_BLOCK"
 _LIST_KIND = {"VERTEX": "vertex_list", "COLOR": "color_list", "NORMAL": "normal_list",
@@ -123,12 +122,12 @@ class ObjectReader:
         self.end = re.compile(rf"(?P<tag>{term('OBJECT_END')})(?:{sep}(?P<name>{term('NAME')}))?{end}")
 
     def read_run(self, text: str, pos: int, limit: int, line: int, line_start: int,
-                 lines_left_out: LinesLeftOut | None) -> tuple[int, int, int, list[ObjectText]] | None:
+                 rows_at: RowsFinder) -> tuple[int, int, int, list[ObjectText]] | None:
         """The objects one after the other from ``pos`` that match whole: where they end
         (offset, line, start of that line) and what they are; None if the first does not."""
         run: list[ObjectText] = []
         while text.startswith("OBJECT_START", pos):
-            read = self.read(text, pos, limit, line, line_start, lines_left_out)
+            read = self.read(text, pos, limit, line, line_start, rows_at)
             if read is None:
                 break
             found, pos, line, line_start = read
@@ -136,7 +135,7 @@ class ObjectReader:
         return (pos, line, line_start, run) if run else None
 
     def read(self, text: str, pos: int, limit: int, line: int, line_start: int,
-             lines_left_out: LinesLeftOut | None = None) -> tuple[ObjectText, int, int, int] | None:
+             rows_at: RowsFinder) -> tuple[ObjectText, int, int, int] | None:
         """The object at ``pos`` and where it ends (offset, line, start of that line); None
         unless the whole object matches."""
 
@@ -185,7 +184,7 @@ class ObjectReader:
                 return None
             next_line(listed)
             pieces: tuple[RowPiece, ...] = ()
-            rows = rows_at(text, pos, limit, lines_left_out)  # as the lexer reads a ROWS token
+            rows = rows_at(pos, limit)  # as the lexer reads a ROWS token
             if rows is not None:
                 stop, lines, after = rows
                 pieces = (RowPiece(text, line, False, pos, stop),)
@@ -344,7 +343,7 @@ class SectionReader:
         self.hierarchy_end = line("end", "END_HIERARCHY_LIST")
 
     def preamble(self, text: str, pos: int, limit: int, line: int, line_start: int,
-                 lines_left_out: LinesLeftOut | None) -> tuple[int, int, int, SectionText] | None:
+                 rows_at: RowsFinder) -> tuple[int, int, int, SectionText] | None:
         """The header, counter, flag (and selection) lines, in the grammar's order, up to the
         first section."""
         walk = _Walk(text, pos, limit, line, line_start)
@@ -357,7 +356,7 @@ class SectionReader:
         return walk.end(SectionText("preamble", None, {}, tuple(lines)))
 
     def materials(self, text: str, pos: int, limit: int, line: int, line_start: int,
-                  lines_left_out: LinesLeftOut | None) -> tuple[int, int, int, SectionText] | None:
+                  rows_at: RowsFinder) -> tuple[int, int, int, SectionText] | None:
         walk = _Walk(text, pos, limit, line, line_start)
         head = walk.read(self.material_list)
         if head is None:
@@ -374,7 +373,7 @@ class SectionReader:
         return walk.end(SectionText(head.kind, head.head, head.words | end.words, tuple(materials)))
 
     def hierarchy(self, text: str, pos: int, limit: int, line: int, line_start: int,
-                  lines_left_out: LinesLeftOut | None) -> tuple[int, int, int, SectionText] | None:
+                  rows_at: RowsFinder) -> tuple[int, int, int, SectionText] | None:
         walk = _Walk(text, pos, limit, line, line_start)
         head = walk.read(self.hierarchy_list)
         if head is None:

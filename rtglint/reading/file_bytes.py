@@ -4,7 +4,8 @@ A big file is read through a memory map (:func:`load`): its pages are the page c
 every range the reader and the decoders have read is copied out with :func:`read_range`,
 which lets the kernel drop the range's pages from this process again (:func:`drop_pages`),
 so a 100 MB file never counts whole in the resident size. :func:`trim_heap` returns to the
-system what the temporaries of a big decode freed.
+system what the temporaries of a big decode freed; :func:`keep_freed_heap` lets a run of
+many files keep what their temporaries freed, for the next file's.
 """
 
 from __future__ import annotations
@@ -71,15 +72,33 @@ def count_byte(raw: bytes, byte: int) -> int:
 
 
 @cache
-def _malloc_trim() -> Callable[[int], int] | None:
+def _glibc(name: str) -> Callable[..., int] | None:
+    """The C library's function ``name`` where it is glibc's (None elsewhere)."""
     if not sys.platform.startswith("linux"):
         return None
     try:
-        import ctypes
+        import ctypes  # (numpy has imported it already)
 
-        return ctypes.CDLL("libc.so.6").malloc_trim  # type: ignore[no-any-return]
+        return getattr(ctypes.CDLL("libc.so.6"), name)  # type: ignore[no-any-return]
     except (OSError, AttributeError):  # not glibc
         return None
+
+
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # mallopt's parameters (malloc.h)
+
+
+def keep_freed_heap() -> None:
+    """Let glibc keep in the heap what the temporaries of a file freed, for the next file's:
+    a block below ``tuning.HEAP_MAP_FROM`` comes from the heap instead of a memory map of its
+    own, and the heap's free top is given back to the system only beyond
+    ``tuning.HEAP_TRIM_FROM``. By default every temporary array of more than 128 KiB is a
+    fresh map, and each of its pages costs a page fault when first written. A setting of
+    the whole process, chosen by the command line (:func:`rtglint.cli.main.run`) and its
+    workers; :func:`trim_heap` still gives the heap back after a big list."""
+    mallopt = _glibc("mallopt")
+    if mallopt is not None:
+        mallopt(_M_MMAP_THRESHOLD, tuning.HEAP_MAP_FROM)
+        mallopt(_M_TRIM_THRESHOLD, tuning.HEAP_TRIM_FROM)
 
 
 def trim_heap() -> None:
@@ -87,6 +106,6 @@ def trim_heap() -> None:
     big decode freed, and it would count in the resident size for the rest of the run).
     Not after every list: the next list's temporaries would take the pages back, a page
     fault each (a file of many mid-size lists ran a quarter slower)."""
-    trim = _malloc_trim()
+    trim = _glibc("malloc_trim")
     if trim is not None:
         trim(0)

@@ -48,6 +48,19 @@ CHECKPOINT = 64
 # the three bytes.count passes cost 10.6M instructions on the 736 KB CRLF Maya export of the
 # corpus (horse_maya.rtg), numpy 4.5M: 5% of that file's lint in a batch.
 COUNT_WITH_NUMPY_AT = 1 << 16
+# The command line lets the heap keep what a file's temporaries freed
+# (rtglint.reading.file_bytes.keep_freed_heap): blocks below 4 MiB come from the heap, which
+# gives its free top back beyond 8 MiB. Over 120 corpus exports (20 copies of each) in one
+# run: 25,910 -> 8,445 page faults, 0.10 -> 0.05 s of system time (medians of 11, alternated).
+HEAP_MAP_FROM = 4 << 20
+HEAP_TRIM_FROM = 8 << 20
+# From 32 KiB on, the tag lines of a text are found once by numpy, and the end of each list's
+# rows looked up in them (rtglint.parse.grammars.RowEnds), instead of a search from each list
+# that tries a match at every line end (callgrind, one more lint_bytes, millions): player.rtg
+# 70.2 -> 62.6, horse_maya.rtg 112.4 -> 96.7, head.rtg 37.9 -> 35.9, torso.rtg 29.2 -> 27.8;
+# about even at 20 KB (maya_80 9.67 -> 9.71), and it would cost 0.4 M on a 2.3 KB file and
+# 1% on 100 small objects in 60 KB (83.7 -> 84.6), where the search is short.
+INDEX_TAG_LINES_FROM = 1 << 15
 # A line among the first 256 of a text is found by scanning from the top, without the line
 # index (a numpy array of every line start): a finding on an input the parser never sees
 # (RTG004, no dialect) is reported without importing numpy, 613 -> 407 M instructions. (A
