@@ -5,12 +5,14 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rtglint.config.options import LintOptions
 from rtglint.engine.file import lint_bytes
 from rtglint.reading.dialect import Dialect
 from rtglint.reading.findings import Finding
-from rtglint.reading.source import Span
+from rtglint.reading.source import SourceText, Span
 from rtglint.rules import registry
 from rtglint.rules.registry import Rule, Severity
 from rtglint.rules.selection import Selection, SelectorError, validate
@@ -111,3 +113,14 @@ def test_line_ends_are_counted(seed: int, monkeypatch: pytest.MonkeyPatch) -> No
     for numpy_from in (1 << 60, 0):
         monkeypatch.setattr(tuning, "COUNT_WITH_NUMPY_AT", numpy_from)
         assert reading._line_ends(data) == expected
+
+
+@settings(max_examples=400, deadline=None, derandomize=True)
+@given(line=st.from_regex(r"[ \t]{0,3}([-0-9.a-zN]{1,6}[ \t]{1,3}){0,6}[-0-9.]{0,4}[ \t\r]{0,2}", fullmatch=True),
+       first=st.integers(0, 7), last=st.integers(0, 7))
+def test_a_span_of_tokens_runs_from_the_one_token_to_the_other(line: str, first: int, last: int) -> None:
+    """``tokens_span`` (one match of the line) is the span from ``token_span`` of the one to
+    ``token_span`` of the other, each the whole line where the line has fewer tokens."""
+    source = SourceText(f"HEADER_TITLE x\n{line}\n", "x.rtg")
+    a, b = source.token_span(2, first), source.token_span(2, last)
+    assert source.tokens_span(2, first, last) == Span(2, min(a.column, b.column), 2, max(a.end_column, b.end_column))

@@ -12,6 +12,7 @@ left out, a stand-in line each. Its lines and positions are those of the file al
 from __future__ import annotations
 
 import re
+from functools import cache
 from typing import TYPE_CHECKING
 
 from rtglint.support import tuning
@@ -24,6 +25,14 @@ if TYPE_CHECKING:
     from rtglint.reading.file_bytes import Buffer
 
 _TOKEN = re.compile(r"[^ \t\r\n]+")
+
+
+@cache
+def _tokens_pattern(first: int, last: int) -> re.Pattern[str]:
+    """A line's tokens ``first`` to ``last`` (0-based, as ``_TOKEN`` finds them): group 1
+    starts at the first, the match ends with the last."""
+    token, blanks = r"[^ \t\r\n]+", r"[ \t\r\n]+"
+    return re.compile(rf"[ \t\r\n]*(?:{token}{blanks}){{{first}}}({token}(?:{blanks}{token}){{{last - first}}})")
 
 
 @record
@@ -141,20 +150,17 @@ class SourceText:
     def tokens_span(self, line: int, first: int, last: int) -> Span:
         """From the ``first`` to the ``last`` whitespace-separated token of ``line`` (0-based,
         inclusive; either the whole line where the line has fewer tokens, as
-        :meth:`token_span` finds each), the line read once."""
+        :meth:`token_span` finds each), the line read once and matched once."""
         text = self.line_text(line)
-        found: dict[int, tuple[int, int]] = {}
-        for k, match in enumerate(_TOKEN.finditer(text)):
-            if k == first or k == last:
-                found[k] = match.span()
-                if len(found) == 2 or first == last:
-                    break
-        if first not in found or last not in found:
-            whole = self.line_span(line)
-            a = found.get(first, (whole.column - 1, whole.end_column - 1))
-            b = found.get(last, (whole.column - 1, whole.end_column - 1))
-        else:
-            a, b = found[first], found[last]
+        low, high = min(first, last), max(first, last)
+        found = _tokens_pattern(low, high).match(text)
+        if found is not None:
+            return Span(line, found.start(1) + 1, line, found.end() + 1)
+        whole = self.line_span(line)  # fewer tokens: what is missing stands for the line
+        spans = [m.span() for m in _TOKEN.finditer(text)]
+        edge = (whole.column - 1, whole.end_column - 1)
+        a = spans[low] if low < len(spans) else edge
+        b = spans[high] if high < len(spans) else edge
         return Span(line, min(a[0], b[0]) + 1, line, max(a[1], b[1]) + 1)
 
     def token_at(self, line: int, column: int) -> tuple[int, Span] | None:
