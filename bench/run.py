@@ -437,7 +437,8 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
     1,200 copies of the six corpus exports against the C reader run once per file, rounds
     alternating; then the cost of one file inside a batch by size class: per corpus file,
     (a run over its copies − a run over one copy) / (copies − 1), beside the C reader's
-    time per file in its own process. Each figure is given in wall time and in CPU time
+    time per file in its own process. A ratio is the median of the rounds' ratios. Each
+    figure is given in wall time and in CPU time
     (user + system): on a machine whose cores other processes share, the wall times grow
     with their load and the CPU times less (``--jobs 2`` has no CPU figure: it spends the
     CPU time of two processes to save wall time)."""
@@ -454,17 +455,19 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
         samples["jobs 1"].append(run_once(rtglint_argv(*check, "--jobs", "1", str(folder))))
         samples["jobs 2"].append(run_once(rtglint_argv(*check, "--jobs", "2", str(folder))))
         samples["C"].append(c_loop(reader, files))
-    c_wall = statistics.median(s.wall for s in samples["C"])
-    c_cpu = statistics.median(s.cpu for s in samples["C"])
     rows = [f"| archive: {len(files)} files, {megabytes:.0f} MB | median s (min–max) | ÷ C loop "
             "| CPU s | CPU ÷ C loop |", "|---|---|---|---|---|"]
     for name, label in (("jobs 1", "rtglint --jobs 1 (target ≤ 1.5, stretch 1.0)"),
                         ("jobs 2", "rtglint --jobs 2"), ("C", "C reader, once per file")):
         m, lo, hi = median_range([s.wall for s in samples[name]])
         cpu = statistics.median(s.cpu for s in samples[name])
+        # each ratio is the median of the rounds' own ratios: the machine's speed drifts
+        # from one minute to the next, and a round's runs are next to each other
+        ratio = statistics.median(s.wall / c.wall for s, c in zip(samples[name], samples["C"], strict=True))
+        cpu_ratio = statistics.median(s.cpu / c.cpu for s, c in zip(samples[name], samples["C"], strict=True))
         # (the pool's workers are not the run's waited-for children: no CPU figure for --jobs 2)
-        spent = "– | –" if name == "jobs 2" else f"{cpu:.2f} | {cpu / c_cpu:.2f}"
-        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {m / c_wall:.2f} | {spent} |")
+        spent = "– | –" if name == "jobs 2" else f"{cpu:.2f} | {cpu_ratio:.2f}"
+        rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {ratio:.2f} | {spent} |")
     rows += ["", "| one file in a batch | KB | rtglint ms a file (target for the 2 KB file ≤ 1.5) | "
              "C reader ms a file (own process) | rtglint CPU ms | C reader CPU ms |", "|---|---|---|---|---|---|"]
     for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
