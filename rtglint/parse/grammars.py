@@ -18,6 +18,7 @@ from rtglint.support import tuning
 from rtglint.support.package_data import grammar_dir
 
 if TYPE_CHECKING:
+    import numpy as np
     from lark import Lark, Token
 
     from rtglint.parse.lark_hooks import LinesLeftOut
@@ -125,14 +126,16 @@ def _tag_lines(text: str) -> tuple[list[int], list[int]] | tuple[()]:
     letters = np.flatnonzero((data - np.uint8(65)) < 26)  # A-Z (the subtraction wraps)
     letters = letters[letters > 0]
     before = letters - 1
+    def blank(at: np.ndarray) -> np.ndarray:  # a blank with a byte before it
+        return ((data[at] == 32) | (data[at] == 9)) & (at > 0)
+
     for _ in range(_BLANKS_LOOKED_AT):
-        blank = ((data[before] == 32) | (data[before] == 9)) & (before > 0)
-        if not blank.any():
+        walking = blank(before)
+        if not walking.any():
             break
-        before[blank] -= 1
+        before[walking] -= 1
     else:
-        blank = ((data[before] == 32) | (data[before] == 9)) & (before > 0)
-        for at in np.flatnonzero(blank).tolist():  # a long run of blanks: each byte once
+        for at in np.flatnonzero(blank(before)).tolist():  # a long run of blanks: each byte once
             start = int(before[at])
             while start > 0 and text[start] in " \t":
                 start -= 1

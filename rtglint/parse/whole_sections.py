@@ -357,37 +357,32 @@ class SectionReader:
 
     def materials(self, text: str, pos: int, limit: int, line: int, line_start: int,
                   rows_at: RowsFinder) -> tuple[int, int, int, SectionText] | None:
-        walk = _Walk(text, pos, limit, line, line_start)
-        head = walk.read(self.material_list)
-        if head is None:
-            return None
-        materials: list[SectionText] = []
-        while (material := walk.read(self.material)) is not None:
-            lines: list[SectionText] = []
-            while (found := walk.read_any(self.material_lines)) is not None:
-                lines.append(found)
-            materials.append(SectionText(material.kind, material.head, material.words, tuple(lines)))
-        end = walk.read(self.material_end)
-        if end is None:
-            return None
-        return walk.end(SectionText(head.kind, head.head, head.words | end.words, tuple(materials)))
+        return _list_section(_Walk(text, pos, limit, line, line_start), self.material_list,
+                             self.material, self.material_lines, self.material_end)
 
     def hierarchy(self, text: str, pos: int, limit: int, line: int, line_start: int,
                   rows_at: RowsFinder) -> tuple[int, int, int, SectionText] | None:
-        walk = _Walk(text, pos, limit, line, line_start)
-        head = walk.read(self.hierarchy_list)
-        if head is None:
-            return None
-        nodes: list[SectionText] = []
-        while (node := walk.read(self.node)) is not None:
-            lines: list[SectionText] = []
-            while (found := walk.read_any(self.transforms)) is not None:
-                lines.append(found)
-            nodes.append(SectionText(node.kind, node.head, node.words, tuple(lines)))
-        end = walk.read(self.hierarchy_end)
-        if end is None:
-            return None
-        return walk.end(SectionText(head.kind, head.head, head.words | end.words, tuple(nodes)))
+        return _list_section(_Walk(text, pos, limit, line, line_start), self.hierarchy_list,
+                             self.node, self.transforms, self.hierarchy_end)
+
+
+def _list_section(walk: _Walk, head_form: _Line, item_form: _Line, line_forms: tuple[_Line, ...],
+                  end_form: _Line) -> tuple[int, int, int, SectionText] | None:
+    """A material or hierarchy list from ``walk``'s place: its head line, each item (a
+    material, a node) with the lines under it, and its end line; None unless all match."""
+    head = walk.read(head_form)
+    if head is None:
+        return None
+    items: list[SectionText] = []
+    while (item := walk.read(item_form)) is not None:
+        lines: list[SectionText] = []
+        while (found := walk.read_any(line_forms)) is not None:
+            lines.append(found)
+        items.append(SectionText(item.kind, item.head, item.words, tuple(lines)))
+    end = walk.read(end_form)
+    if end is None:
+        return None
+    return walk.end(SectionText(head.kind, head.head, head.words | end.words, tuple(items)))
 
 
 @cache
