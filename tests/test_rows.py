@@ -437,7 +437,7 @@ def test_fixed_point_blocks_decode_as_before(monkeypatch: pytest.MonkeyPatch, ro
         if fast is not None and before is not None:
             _equal(fast, before)
     plain = row in FIXED_EDGE_ROWS[:4] or row == "  00001.000000 2.000000 3.000000" \
-        or (where == "last" and not row.strip())  # blank lines after the rows
+        or not row.strip()  # blank lines among the rows (small lists joined) or after them
     assert taken == [plain], "the fixed-point path took a block it must leave, or left a plain one"
 
 

@@ -285,14 +285,14 @@ _FIXED_BYTES = b"0123456789.- \t\r\n"  # all that rows of fixed-point numbers ho
 
 def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTable | None:
     """The commonest block of all, exporters' ``%f`` rows: every line ``width`` numbers
-    ``[-]digits.digits``, with the same number ``k`` of decimals, and no blank line but
-    after the last row. What :func:`_full_rows` and :func:`_fixed_point` give for it (the
+    ``[-]digits.digits``, with the same number ``k`` of decimals, or blank (as between
+    the small lists of a file joined end to end: :mod:`rtglint.parse.rows.gathered`). What :func:`_full_rows` and :func:`_fixed_point` give for it (the
     same values, to the bit), from fewer passes: no count of tokens per line and no look
     at each decimal. None for any other block.
 
     Why the checks below are enough, given that nothing but digits, '.', '-' and blanks
-    stands in the block: each line up to the last point's holds ``width`` points (those
-    after it hold no number: see below); after each point, byte ``k`` is not blank and
+    stands in the block: each line up to the last point's holds ``width`` points or none
+    (a line of none, and those after the last point's, hold no number: see below); after each point, byte ``k`` is not blank and
     byte ``k + 1`` is, and the next point comes later still, so no two
     points share a token. With every '-' at the start of a token and before a digit or a
     point, each token is a sign and digits and points, and gives the integer parse (the
@@ -306,15 +306,19 @@ def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTab
     data = np.frombuffer(raw, dtype=np.uint8)
     dots = np.flatnonzero(data == 46)
     ends = np.flatnonzero(data == 10)
-    if dots.size:  # blank lines after the last row (a list's piece runs up to the next tag)
-        ends = ends[: int(np.searchsorted(ends, dots[-1])) + 1]
-    rows = int(ends.size)
+    if not dots.size:
+        return None
+    ends = ends[: int(np.searchsorted(ends, dots[-1])) + 1]  # (blank lines after the last row)
+    points = np.diff(np.searchsorted(dots, ends), prepend=0)  # on each line
+    filled = points > 0  # the rows; a line of no point is blank (or holds a number without one: below)
+    all_filled = bool(filled.all())
+    rows = int(ends.size) if all_filled else int(np.count_nonzero(filled))
     count = rows * width
-    if not rows or dots.size != count or len(raw[: int(ends[0])].split()) != width:
-        return None  # (a first row of another width: rows with index counters, say)
-    per_row = dots.reshape(rows, width)
-    if not (per_row[:, -1] < ends).all() or not (per_row[1:, 0] > ends[:-1]).all():
+    if dots.size != count or not (points[filled] == width).all():
         return None  # a line with more or fewer points than numbers
+    first = 0 if all_filled else int(np.argmax(filled))
+    if len(raw[int(ends[first - 1]) + 1 if first else 0 : int(ends[first])].split()) != width:
+        return None  # (a first row of another width: rows with index counters, say)
     decimals = first_decimals(data, dots)
     if decimals is None or not ((data[dots + decimals] > 32).all() and (data[dots + decimals + 1] <= 32).all()
             and (np.diff(dots) > decimals + 1).all()):
@@ -328,7 +332,8 @@ def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTab
     numbers = _fixed_values(raw, data, dots, decimals, count)
     if numbers is None:
         return None
-    return plain_table(narrowed(numbers, dtype).reshape(rows, width), consecutive_lines(piece.line, rows))
+    lines = consecutive_lines(piece.line, rows) if all_filled else line_numbers(piece.line, np.flatnonzero(filled))
+    return plain_table(narrowed(numbers, dtype).reshape(rows, width), lines)
 
 
 def plain_table(values: np.ndarray, lines: np.ndarray) -> RowTable:
