@@ -262,17 +262,19 @@ def _fixed_point(raw: bytes, count: int) -> np.ndarray | None:
     return _fixed_values(raw, data, dots, decimals, count)
 
 
-def _fixed_values(raw: bytes, data: np.ndarray, dots: np.ndarray, decimals: int, count: int
-                  ) -> np.ndarray | None:
+def _fixed_values(raw: bytes, data: np.ndarray, dots: np.ndarray, decimals: int, count: int,
+                  minus: np.ndarray | None = None) -> np.ndarray | None:
     """The ``count`` fixed-point numbers of ``raw`` (checked by the caller: one point per
-    number at ``dots``, each followed by ``decimals`` digits), read as integers."""
+    number at ``dots``, each followed by ``decimals`` digits), read as integers; ``minus``:
+    where its signs are, if the caller found them."""
     integers = fromstring_integers(raw.translate(None, b"."))
     if integers is None or integers.size != count or int(np.abs(integers).max()) >= 1 << 53:
         return None
     values = integers / POWERS_OF_TEN[decimals]
-    minus = int(np.count_nonzero(data == 45))
-    if minus != int(np.count_nonzero(integers < 0)):  # a "-0.000000": each sign starts a token
-        signed = np.searchsorted(dots, np.flatnonzero(data == 45))  # whose point comes next
+    if minus is None:
+        minus = np.flatnonzero(data == 45)
+    if minus.size != int(np.count_nonzero(integers < 0)):  # a "-0.000000": each sign starts a token
+        signed = np.searchsorted(dots, minus)  # whose point comes next
         if int(signed[-1]) >= count:
             return None  # a sign after the last point: not a number strtod reads
         zero = signed[integers[signed] == 0]
@@ -309,14 +311,16 @@ def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTab
     if not dots.size:
         return None
     ends = ends[: int(np.searchsorted(ends, dots[-1])) + 1]  # (blank lines after the last row)
-    points = np.diff(np.searchsorted(dots, ends), prepend=0)  # on each line
-    filled = points > 0  # the rows; a line of no point is blank (or holds a number without one: below)
-    all_filled = bool(filled.all())
-    rows = int(ends.size) if all_filled else int(np.count_nonzero(filled))
+    rows = int(ends.size)
+    filled: np.ndarray | None = None  # the lines that are rows, where not all are
+    if dots.size != rows * width or not _points_per_line(dots, ends, width):
+        points = np.diff(np.searchsorted(dots, ends), prepend=0)  # on each line
+        filled = points > 0  # a line of no point is blank (or holds a number without one: below)
+        rows = int(np.count_nonzero(filled))
+        if dots.size != rows * width or not (points[filled] == width).all():
+            return None  # a line with more or fewer points than numbers
     count = rows * width
-    if dots.size != count or not (points[filled] == width).all():
-        return None  # a line with more or fewer points than numbers
-    first = 0 if all_filled else int(np.argmax(filled))
+    first = 0 if filled is None else int(np.argmax(filled))
     if len(raw[int(ends[first - 1]) + 1 if first else 0 : int(ends[first])].split()) != width:
         return None  # (a first row of another width: rows with index counters, say)
     decimals = first_decimals(data, dots)
@@ -329,11 +333,19 @@ def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTab
         after = data[minus + 1]
         if not (((minus == 0) | (before <= 32)) & ((after - 48 < 10) | (after == 46))).all():
             return None  # a sign inside a token, or before no number
-    numbers = _fixed_values(raw, data, dots, decimals, count)
+    numbers = _fixed_values(raw, data, dots, decimals, count, minus)
     if numbers is None:
         return None
-    lines = consecutive_lines(piece.line, rows) if all_filled else line_numbers(piece.line, np.flatnonzero(filled))
+    lines = consecutive_lines(piece.line, rows) if filled is None else line_numbers(piece.line, np.flatnonzero(filled))
     return plain_table(narrowed(numbers, dtype).reshape(rows, width), lines)
+
+
+def _points_per_line(dots: np.ndarray, ends: np.ndarray, width: int) -> bool:
+    """Whether each line (ending at ``ends``) holds ``width`` of the points at ``dots``, given
+    that there are as many points as that makes: the cheap check of a block without a blank
+    line, the common case."""
+    per_row = dots.reshape(ends.size, width)
+    return bool((per_row[:, -1] < ends).all() and (per_row[1:, 0] > ends[:-1]).all())
 
 
 def plain_table(values: np.ndarray, lines: np.ndarray) -> RowTable:
