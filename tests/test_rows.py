@@ -592,3 +592,25 @@ def test_small_plain_rows_are_the_row_by_row_rows(rows: list[str], end: str, aft
     assert [str(issue) for issue in found] == [str(issue) for issue in issues]
     for name in ("values", "widths", "has_counter", "counters", "lines", "valid"):
         assert getattr(fast, name).dtype == getattr(slow, name).dtype, name
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from([np.bool_, np.int8, np.int32, np.int64, np.float64]), st.integers(0, 40),
+       st.integers(0, 4), st.integers(-3, 3))
+def test_repeated_is_a_broadcast(dtype: type, rows: int, width: int, value: int) -> None:
+    """``columns.repeated`` makes what ``np.broadcast_to`` makes of a value or a row: the same
+    shape, dtype, values and stride 0, read-only."""
+    from rtglint.parse.rows.columns import is_constant, repeated
+
+    row = np.full(width, value, dtype=dtype) if width else np.array(value, dtype=dtype)
+    shape = (rows, width) if width else (rows,)
+    made, broadcast = repeated(row, shape), np.broadcast_to(row, shape)
+    assert made.shape == broadcast.shape and made.dtype == broadcast.dtype
+    # (a stride along an axis of one element or none is never used: numpy may give it any value)
+    assert all(a == b for a, b, size in zip(made.strides, broadcast.strides, shape, strict=True) if size > 1)
+    assert made.tobytes() == broadcast.tobytes()
+    assert not made.flags.writeable and is_constant(made) == (rows > 0)
+    with pytest.raises(ValueError):
+        made[...] = 0
+    row[...] = 1  # the made array keeps its own copy of the row
+    assert made.tobytes() == np.broadcast_to(np.array(value, dtype=dtype), shape).tobytes()

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from rtglint.model.rows import IndexGroup, PolygonList, RowTable
-from rtglint.parse.rows.columns import consecutive_lines, line_numbers
+from rtglint.parse.rows.columns import consecutive_lines, line_numbers, repeated
 from rtglint.parse.rows.pieces import RowCheck, RowForm, RowPiece, Table
 from rtglint.parse.rows.vectors import TableMerge, plain_rows, plain_table
 from rtglint.reading.file_bytes import Buffer, count_byte, drop_pages, read_range, trim_heap
@@ -62,7 +62,7 @@ def pack(value: Any) -> Any:
 def unpack(packed: Any) -> Any:
     kind = packed[0]
     if kind == "constant":
-        return np.broadcast_to(packed[1], packed[2])
+        return repeated(packed[1], packed[2])
     if kind == "array":
         return packed[1]
     return _TYPES[packed[1]](**{field: unpack(value) for field, value in packed[2].items()})

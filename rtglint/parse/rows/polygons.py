@@ -25,7 +25,14 @@ import numpy as np
 
 from rtglint.model.rows import NO_NUM_VERTS, IndexGroup, PolygonList
 from rtglint.parse.rows import block_tokens as bulk
-from rtglint.parse.rows.columns import Column, add_columns, constant, is_constant, line_numbers
+from rtglint.parse.rows.columns import (
+    Column,
+    add_columns,
+    constant,
+    is_constant,
+    line_numbers,
+    repeated,
+)
 from rtglint.parse.rows.numbers import (
     FRACTION_BYTES,
     INT32_MAX,
@@ -308,7 +315,7 @@ class PolygonMerge:
             index.add(group.index, scale)
             offsets = group.start[:-1]
             if is_constant(offsets):
-                offsets = np.broadcast_to(np.int64(int(offsets[0]) + self.entries[letter]), offsets.shape)
+                offsets = repeated(int(offsets[0]) + self.entries[letter], offsets.shape, np.int64)
             else:
                 offsets = offsets.astype(np.int64) + self.entries[letter]
             start.add(_offsets(offsets, self.entries[letter] + int(group.index.shape[0])), scale)
@@ -320,7 +327,7 @@ class PolygonMerge:
         for letter, (index, start, present) in self.groups.items():
             end = self.entries[letter]
             # (as a broadcast: the offsets of a group no polygon writes stay one value)
-            start.add(np.broadcast_to(np.array(end, dtype=np.int32 if end <= INT32_MAX else np.int64), (1,)))
+            start.add(repeated(end, (1,), np.int32 if end <= INT32_MAX else np.int64))
             groups[letter] = IndexGroup(index=_shared(_indices(index.result()), groups, "index"),
                                         start=_shared(start.result(), groups, "start"),
                                         present=present.result())
@@ -673,7 +680,7 @@ def _polygons_from_tokens(
     def per_row(kind: int, width: int) -> np.ndarray:
         mask = group == kind
         if not mask.any():
-            return np.broadcast_to(np.zeros((1, width)), (rows, width))
+            return repeated(np.zeros(width), (rows, width))
         out = np.zeros((rows, width))
         out[seen[:, kind] == 1] = values[mask].reshape(-1, width)
         return out
@@ -702,7 +709,7 @@ def _polygons_from_tokens(
             tail_order[both] = _colour_before_texture(tokens, group, row_of, rows)[both]
     return PolygonList(
         lines=line_numbers(piece.line, layout.lines),
-        valid=np.broadcast_to(np.True_, (rows,)),
+        valid=repeated(True, (rows,)),
         has_counter=constant(has_counter),
         counters=constant(counters),
         num_verts=constant(num_verts),

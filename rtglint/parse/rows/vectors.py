@@ -35,6 +35,7 @@ from rtglint.parse.rows.columns import (
     constant,
     is_constant,
     line_numbers,
+    repeated,
 )
 from rtglint.parse.rows.numbers import (
     FRACTION_BYTES,
@@ -114,7 +115,7 @@ def token_rows(block: RowBlock, form: RowForm) -> RowTable | None:
         has_counter=constant(has_counter),
         counters=constant(counters),
         lines=line_numbers(piece.line, tokens.rows),
-        valid=np.broadcast_to(np.True_, (rows,)),
+        valid=repeated(True, (rows,)),
     )
 
 
@@ -352,10 +353,10 @@ def plain_table(values: np.ndarray, lines: np.ndarray) -> RowTable:
     """Rows of ``values`` alone, at ``lines``: no counter, every row full and valid (each of
     those columns one broadcast value)."""
     rows, width = values.shape
-    return RowTable(values=values, widths=np.broadcast_to(np.int8(width), (rows,)),
-                    has_counter=np.broadcast_to(np.False_, (rows,)),
-                    counters=np.broadcast_to(np.int32(0), (rows,)), lines=lines,
-                    valid=np.broadcast_to(np.True_, (rows,)))
+    return RowTable(values=values, widths=repeated(width, (rows,), np.int8),
+                    has_counter=repeated(False, (rows,)),
+                    counters=repeated(0, (rows,), np.int32), lines=lines,
+                    valid=repeated(True, (rows,)))
 
 
 def _full_rows(piece: RowPiece, raw: bytes, width: int, dtype: type[np.floating],
@@ -418,9 +419,9 @@ def _counted_rows(raw: bytes, filled: np.ndarray, rows: int, width: int, dtype: 
         return None  # RTG106, row by row
     return RowTable(
         values=narrowed(np.ascontiguousarray(table[:, 1:]), dtype),
-        widths=np.broadcast_to(np.int8(width), (rows,)),
-        has_counter=np.broadcast_to(np.True_, (rows,)),
+        widths=repeated(width, (rows,), np.int8),
+        has_counter=repeated(True, (rows,)),
         counters=constant(table[:, 0].astype(np.int32)),
         lines=lines,
-        valid=np.broadcast_to(np.True_, (rows,)),
+        valid=repeated(True, (rows,)),
     )
