@@ -468,6 +468,10 @@ def bench_archive(out: Path, reader: Path | None, rounds: int, copies: int = ARC
         # (the pool's workers are not the run's waited-for children: no CPU figure for --jobs 2)
         spent = "– | –" if name == "jobs 2" else f"{cpu:.2f} | {cpu_ratio:.2f}"
         rows.append(f"| {label} | {m:.2f} ({lo:.2f}–{hi:.2f}) | {ratio:.2f} | {spent} |")
+    # each round's own ratio, in the order run: on shared cores the rounds of a slow minute
+    # stand out, and the median above is read against them
+    each = ", ".join(f"{s.wall / c.wall:.2f}" for s, c in zip(samples["jobs 1"], samples["C"], strict=True))
+    rows += ["", f"Each round's `--jobs 1` ÷ C loop, in the order run: {each}."]
     rows += ["", "| one file in a batch | KB | rtglint ms a file (target for the 2 KB file ≤ 1.5) | "
              "C reader ms a file (own process) | rtglint CPU ms | C reader CPU ms |", "|---|---|---|---|---|---|"]
     for sub in sorted(p for p in folder.iterdir() if p.is_dir()):

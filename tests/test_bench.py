@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -58,6 +59,7 @@ def test_run_script_produces_its_table(tmp_path: Path) -> None:
     if (ROOT.parent / "shared" / "corpus" / "maya").is_dir():
         assert "| archive: 18 files" in archive and "| arm.rtg | 2.3 |" in archive
         assert "rtglint --jobs 1 (target ≤ 1.5, stretch 1.0)" in archive
+        assert re.search(r"Each round's `--jobs 1` ÷ C loop, in the order run: \d+\.\d\d(, \d+\.\d\d)*\.", archive)
     else:
         assert "absent: skipped" in archive
 
