@@ -288,16 +288,17 @@ _FIXED_BYTES = b"0123456789.- \t\r\n"  # all that rows of fixed-point numbers ho
 
 def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTable | None:
     """The commonest block of all, exporters' ``%f`` rows: every line ``width`` numbers
-    ``[-]digits.digits``, with the same number ``k`` of decimals, or blank (as between
-    the small lists of a file joined end to end: :mod:`rtglint.parse.rows.gathered`). What :func:`_full_rows` and :func:`_fixed_point` give for it (the
-    same values, to the bit), from fewer passes: no count of tokens per line and no look
-    at each decimal. None for any other block.
+    ``[-]digits.digits``, with the same number ``k`` of decimals, or blank (as between the
+    small lists of a file joined end to end: :mod:`rtglint.parse.rows.gathered`). What
+    :func:`_full_rows` and :func:`_fixed_point` give for it (the same values, to the bit),
+    from fewer passes: no count of tokens per line and no look at each decimal. None for
+    any other block.
 
     Why the checks below are enough, given that nothing but digits, '.', '-' and blanks
     stands in the block: each line up to the last point's holds ``width`` points or none
-    (a line of none, and those after the last point's, hold no number: see below); after each point, byte ``k`` is not blank and
-    byte ``k + 1`` is, and the next point comes later still, so no two
-    points share a token. With every '-' at the start of a token and before a digit or a
+    (a line of none, and those after the last point's, hold no number: see below); after
+    each point, byte ``k`` is not blank and byte ``k + 1`` is, and the next point comes
+    later still, so no two points share a token. With every '-' at the start of a token and before a digit or a
     point, each token is a sign and digits and points, and gives the integer parse (the
     points left out) one integer. The parse must give as many integers as there are
     points: so each token holds exactly one point, no blank stands among a point's ``k``
@@ -337,7 +338,8 @@ def _fixed_rows(block: RowBlock, width: int, dtype: type[np.floating]) -> RowTab
     numbers = _fixed_values(raw, data, dots, decimals, count, minus)
     if numbers is None:
         return None
-    lines = consecutive_lines(piece.line, rows) if filled is None else line_numbers(piece.line, np.flatnonzero(filled))
+    lines = (consecutive_lines(piece.line, rows) if filled is None
+             else line_numbers(piece.line, np.flatnonzero(filled)))
     return plain_table(narrowed(numbers, dtype).reshape(rows, width), lines)
 
 
